@@ -1,0 +1,35 @@
+# dfnkit::kernel — exact geometry, no mesh knowledge. Licence: LGPL-3.0-or-later.
+# It must stay free of GPL and AGPL code so other meshers can embed it: CGAL_LICENSE_ERROR
+# turns any include of a GPL CGAL package into a compile error here.
+add_library(dfnkit_kernel STATIC
+  src/exact.cpp
+  src/fracture_polygon.cpp
+  src/orient.cpp
+  src/plane_classifier.cpp
+  src/point_in_polygon.cpp
+  src/polygon_intersection.cpp
+  src/quality.cpp
+  src/rib_plane.cpp
+  src/rolodex.cpp
+  src/segment_polygon.cpp
+  src/strings.cpp
+)
+add_library(dfnkit::kernel ALIAS dfnkit_kernel)
+set_target_properties(dfnkit_kernel PROPERTIES EXPORT_NAME kernel OUTPUT_NAME dfnkit_kernel
+                                              POSITION_INDEPENDENT_CODE ON)
+target_include_directories(dfnkit_kernel PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(dfnkit_kernel PUBLIC CGAL::CGAL)
+target_compile_features(dfnkit_kernel PUBLIC cxx_std_20)
+target_compile_definitions(dfnkit_kernel PRIVATE CGAL_LICENSE_ERROR=1)
+# The semi-static filter's error bound assumes one rounding per operation: no FMA contraction.
+target_compile_options(dfnkit_kernel PRIVATE -ffp-contract=off -Wall -Wextra)
+if(DFNKIT_CHECKS)
+  target_compile_definitions(dfnkit_kernel PUBLIC DFNKIT_CHECKS=1)
+endif()
+
+install(TARGETS dfnkit_kernel EXPORT dfnkitTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,30 @@
+find_package(Catch2 2.13 REQUIRED)
+find_package(rapidcheck REQUIRED)
+include(Catch)
+
+# Catch2's main, compiled once.
+add_library(dfnkit_test_main OBJECT main.cpp)
+target_link_libraries(dfnkit_test_main PUBLIC Catch2::Catch2)
+
+set(DFNKIT_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "The team's shared/ folder (benchmark inputs used by some tests)")
+
+# One test program per module (tests/test_<module>.cpp); every TEST_CASE becomes a ctest
+# test, so they run in parallel and fail one by one. RapidCheck properties print their seed
+# on failure; RC_PARAMS="seed=N" replays one.
+function(dfnkit_add_test module)
+  add_executable(test_${module} test_${module}.cpp $<TARGET_OBJECTS:dfnkit_test_main>)
+  target_link_libraries(test_${module} PRIVATE dfnkit::kernel Catch2::Catch2 rapidcheck
+                                               rapidcheck_catch ${ARGN})
+  target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_${module} PRIVATE
+    DFNKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DFNKIT_SHARED_DIR="${DFNKIT_SHARED_DIR}")
+  target_compile_options(test_${module} PRIVATE -ffp-contract=off)
+  catch_discover_tests(test_${module} TEST_PREFIX "${module}: "
+                       PROPERTIES ENVIRONMENT "RC_PARAMS=max_success=500")
+endfunction()
+
+foreach(module orient plane_classifier fracture_polygon point_in_polygon segment_polygon
+               rib_plane rolodex quality polygon_intersection)
+  dfnkit_add_test(${module})
+endforeach()

@@ -1,0 +1,1 @@
+#include "dfnkit/kernel/point.h"
