@@ -28,3 +28,9 @@ foreach(module orient plane_classifier fracture_polygon point_in_polygon segment
                rib_plane rolodex quality polygon_intersection)
   dfnkit_add_test(${module})
 endforeach()
+
+# The installed package works for another project: find_package(dfnkit) + dfnkit::kernel.
+add_test(NAME "package: find_package(dfnkit) from an installed tree"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/consumer_scratch)
+set_tests_properties("package: find_package(dfnkit) from an installed tree" PROPERTIES TIMEOUT 600)

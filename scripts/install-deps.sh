@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs, from Debian 12 packages, whatever dfnkit needs to build and test and is missing.
+# Safe to run again: it only calls apt-get when a package is absent.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  cmake make g++ clang libclang-rt-14-dev
+  # libraries: CGAL (LGPL kernel parts) with GMP/MPFR, JSON for the examples
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev nlohmann-json3-dev
+  # tests and benchmarks
+  catch2 librapidcheck-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
