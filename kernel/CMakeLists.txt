@@ -24,7 +24,10 @@ target_link_libraries(dfnkit_kernel PUBLIC CGAL::CGAL)
 target_compile_features(dfnkit_kernel PUBLIC cxx_std_20)
 target_compile_definitions(dfnkit_kernel PRIVATE CGAL_LICENSE_ERROR=1)
 # The semi-static filter's error bound assumes one rounding per operation: no FMA contraction.
-target_compile_options(dfnkit_kernel PRIVATE -ffp-contract=off -Wall -Wextra)
+target_compile_options(dfnkit_kernel PRIVATE -Wall -Wextra)
+# PUBLIC because PlaneClassifier::classify is inline in its header: code that includes it must
+# not contract its filter into FMAs either (clang contracts by default on some targets).
+target_compile_options(dfnkit_kernel PUBLIC -ffp-contract=off)
 if(DFNKIT_CHECKS)
   target_compile_definitions(dfnkit_kernel PUBLIC DFNKIT_CHECKS=1)
 endif()

@@ -43,6 +43,38 @@ Sign normal_component_sign(const Point3& a, const Point3& b, const Point3& c, in
   return orient2d(a[u], a[v], b[u], b[v], c[u], c[v]);
 }
 
+// Inexact differences c[j] - A, all multiplied by one power of two so that the largest
+// component is in [1, 2): physical value = d[j] * 2^exponent. Deterministic for a given A and
+// corner set. Computed as c/4 - A/4 when a plain difference overflows.
+struct ScaledDifferences {
+  std::vector<Point3> d;
+  int exponent = 0;
+};
+
+ScaledDifferences scaled_differences(const std::vector<Point3>& c, const Point3& A) {
+  ScaledDifferences r;
+  r.d.resize(c.size());
+  bool overflow = false;
+  for (std::size_t j = 0; j < c.size(); ++j) {
+    r.d[j] = sub_inexact(c[j], A);
+    overflow = overflow || !is_finite(r.d[j]);
+  }
+  int shift = 0;
+  if (overflow) {
+    shift = 2;
+    auto q = [](double x) { return std::ldexp(x, -2); };
+    for (std::size_t j = 0; j < c.size(); ++j)
+      r.d[j] = {q(c[j].x) - q(A.x), q(c[j].y) - q(A.y), q(c[j].z) - q(A.z)};
+  }
+  double m = 0;
+  for (const Point3& d : r.d) m = std::max({m, std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
+  if (m == 0) return r;
+  const int e = std::ilogb(m);
+  for (Point3& d : r.d) d = {std::ldexp(d.x, -e), std::ldexp(d.y, -e), std::ldexp(d.z, -e)};
+  r.exponent = e + shift;
+  return r;
+}
+
 }  // namespace
 
 FracturePolygon::FracturePolygon(std::vector<Point3> corners, const PolygonOptions& options)
@@ -57,7 +89,7 @@ FracturePolygon::FracturePolygon(std::vector<Point3> corners, const PolygonOptio
              "corner " + std::to_string(k) + " has a non-finite coordinate " + fmt(corners_[k]));
   for (std::size_t k = 0; k < n; ++k)
     if (corners_[k] == corners_[next(k)])
-      reject(PolygonDefect::RepeatedCorner, int(next(k)), 0,
+      reject(PolygonDefect::RepeatedCorner, int(std::max(k, next(k))), 0,  // the later one
              "corners " + std::to_string(k) + " and " + std::to_string(next(k)) +
                  " are equal " + fmt(corners_[k]) + " (zero-length edge)");
   // Equal corners anywhere: sorted order puts them side by side.
@@ -72,6 +104,14 @@ FracturePolygon::FracturePolygon(std::vector<Point3> corners, const PolygonOptio
              "corners " + std::to_string(lo) + " and " + std::to_string(hi) + " are equal " +
                  fmt(corners_[lo]));
     }
+  // All corners on one line (checked before consecutive triples, which it implies): no
+  // plane at all. Corners are distinct here, so corner 0 and corner 1 span a line.
+  {
+    bool on_line = true;
+    for (std::size_t k = 2; k < n && on_line; ++k)
+      on_line = are_collinear(corners_[0], corners_[1], corners_[k]);
+    if (on_line) reject(PolygonDefect::Degenerate, -1, 0, "all corners lie on one line");
+  }
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t p = (k + n - 1) % n, q = next(k);
     if (are_collinear(corners_[p], corners_[k], corners_[q]))
@@ -81,24 +121,38 @@ FracturePolygon::FracturePolygon(std::vector<Point3> corners, const PolygonOptio
                  " (remove it, or check the corner order)");
   }
 
-  // Canonical triple, from the corner set alone (see the header).
+  // Canonical triple, from the corner set alone (see the header). The selection measures are
+  // inexact but deterministic; they use differences scaled by one power of two, so that
+  // polygons at any scale (1e-300 or 1e300) are measured without underflow or overflow.
   const std::size_t ia = order[0];
   const Point3& A = corners_[ia];
+  const ScaledDifferences diff = scaled_differences(corners_, A);
+  const std::vector<Point3>& D = diff.d;
   std::size_t ib = ia;
   double best = -1;
   for (std::size_t j : order) {  // sorted order makes ties deterministic under rotation
-    const double d = distance_inexact(corners_[j], A);
+    const double d = dot_inexact(D[j], D[j]);
     if (d > best) best = d, ib = j;
   }
-  const Point3 ab = sub_inexact(corners_[ib], A);
+  DFN_ASSERT(ib != ia, "distinct corners have a non-zero scaled difference");
   std::size_t ic = ia;
   best = -1;
   for (std::size_t j : order) {
-    const double h = norm_inexact(cross_inexact(ab, sub_inexact(corners_[j], A)));
-    if (h > best) best = h, ic = j;
+    const Point3 h = cross_inexact(D[ib], D[j]);
+    const double h2 = dot_inexact(h, h);
+    if (h2 > best) best = h2, ic = j;
   }
-  if (ic == ia || ic == ib || are_collinear(A, corners_[ib], corners_[ic]))
-    reject(PolygonDefect::Degenerate, -1, 0, "all corners lie on one line");
+  if (ic == ia || ic == ib || are_collinear(A, corners_[ib], corners_[ic])) {
+    // Rounding hid the height of a very thin polygon: take the first corner (in sorted order)
+    // that is exactly off the line AB. One exists: not all corners are on one line.
+    ic = ia;
+    for (std::size_t j : order)
+      if (!are_collinear(A, corners_[ib], corners_[j])) {
+        ic = j;
+        break;
+      }
+    DFN_ASSERT(ic != ia, "some corner is off the line AB");
+  }
   // Cyclic order of the three as in the polygon, starting from the smallest of them (ia).
   {
     auto pos = [&](std::size_t j) { return (j + n - ia) % n; };
@@ -109,65 +163,89 @@ FracturePolygon::FracturePolygon(std::vector<Point3> corners, const PolygonOptio
   const Point3& P1 = corners_[plane_corners_[1]];
   const Point3& P2 = corners_[plane_corners_[2]];
   plane_ = PlaneClassifier(P0, P1, P2);
+
+  // Normal: exact, divided exactly by its largest component, then rounded and normalised.
+  // The projection axis is the exact normal's largest component (the first one on ties).
   {
-    const Point3 nn = cross_inexact(sub_inexact(P1, P0), sub_inexact(P2, P0));
-    const double len = norm_inexact(nn);
-    normal_ = {nn.x / len, nn.y / len, nn.z / len};
+    const Epeck::Vector_3 nn =
+        CGAL::cross_product(to_exact(P1) - to_exact(P0), to_exact(P2) - to_exact(P0));
+    const ExactNumber comp[3] = {CGAL::abs(nn.x()), CGAL::abs(nn.y()), CGAL::abs(nn.z())};
+    int chosen = 0;
+    for (int axis = 1; axis < 3; ++axis)
+      if (comp[axis] > comp[chosen]) chosen = axis;
+    DFN_ASSERT(CGAL::sign(nn[chosen]) != CGAL::ZERO,
+               "a non-collinear triangle has a non-zero normal component");
+    axis_ = chosen;
+    projected_orientation_ = normal_component_sign(P0, P1, P2, axis_);
+    DFN_ASSERT(projected_orientation_ == to_sign(CGAL::sign(nn[chosen])),
+               "the projected orientation is the sign of the normal component");
+    const ExactNumber& m = comp[chosen];
+    const Point3 r{round_to_nearest(nn.x() / m), round_to_nearest(nn.y() / m),
+                   round_to_nearest(nn.z() / m)};
+    const double len = norm_inexact(r);  // in [1, sqrt 3]
+    normal_ = {r.x / len, r.y / len, r.z / len};
   }
 
-  // Planarity, against a tolerance relative to the diameter.
+  // Planarity, against a tolerance relative to the diameter, measured in scaled units.
+  double diameter_scaled = 0;
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j)
-      diameter_ = std::max(diameter_, distance_inexact(corners_[i], corners_[j]));
+      diameter_scaled = std::max(diameter_scaled, norm_inexact(sub_inexact(D[i], D[j])));
+  diameter_ = std::ldexp(diameter_scaled, diff.exponent);
   corner_side_.resize(n);
-  const double allowed = options.planarity_tolerance * diameter_;
+  const double allowed_scaled = options.planarity_tolerance * diameter_scaled;
+  double max_offset_scaled = 0;
   for (std::size_t k = 0; k < n; ++k) {
     corner_side_[k] = plane_.classify(corners_[k]);
     if (corner_side_[k] == Side::On) continue;
     exactly_planar_ = false;
-    const double off = std::fabs(dot_inexact(sub_inexact(corners_[k], P0), normal_));
-    max_offset_ = std::max(max_offset_, off);
-    if (!(off <= allowed))
+    const double off_scaled = std::fabs(dot_inexact(D[k], normal_));
+    max_offset_scaled = std::max(max_offset_scaled, off_scaled);
+    if (!(off_scaled <= allowed_scaled)) {
+      const double off = std::ldexp(off_scaled, diff.exponent);
       reject(PolygonDefect::NotPlanar, int(k), off,
              "corner " + std::to_string(k) + " is " + fmt(off) + " off the plane of corners " +
                  std::to_string(plane_corners_[0]) + ", " + std::to_string(plane_corners_[1]) +
                  ", " + std::to_string(plane_corners_[2]) + " (allowed: " +
                  fmt(options.planarity_tolerance) + " x diameter " + fmt(diameter_) + " = " +
-                 fmt(allowed) + ")");
-  }
-
-  // Projection axis: the largest normal component among those exactly non-zero.
-  {
-    const double comp[3] = {std::fabs(normal_.x), std::fabs(normal_.y), std::fabs(normal_.z)};
-    int chosen = -1;
-    for (int axis = 0; axis < 3; ++axis) {
-      if (normal_component_sign(P0, P1, P2, axis) == Sign::Zero) continue;
-      if (chosen < 0 || comp[axis] > comp[chosen]) chosen = axis;
+                 fmt(std::ldexp(allowed_scaled, diff.exponent)) + ")");
     }
-    DFN_ASSERT(chosen >= 0, "a non-collinear triangle has a non-zero normal component");
-    axis_ = chosen;
-    projected_orientation_ = normal_component_sign(P0, P1, P2, axis_);
   }
+  max_offset_ = std::ldexp(max_offset_scaled, diff.exponent);
 
-  // Convexity in the plane, exactly: every corner strictly left of every other edge in the
-  // projection (oriented by the polygon's orientation). Quadratic, which also rejects stars.
+  // Convexity in the plane, exactly, in the projection (oriented by the polygon's
+  // orientation, which for a simple polygon is that of the canonical triangle: its three
+  // corners are convex-hull vertices, which a simple polygon visits in hull order).
   const int u = (axis_ + 1) % 3, v = (axis_ + 2) % 3;
+  auto turn = [&](std::size_t a, std::size_t b, std::size_t c) {
+    const Point3 &pa = corners_[a], &pb = corners_[b], &pc = corners_[c];
+    return projected_orientation_ * orient2d(pa[u], pa[v], pb[u], pb[v], pc[u], pc[v]);
+  };
+  // First every corner's own turn, so that a reflex corner is the one named.
   for (std::size_t k = 0; k < n; ++k) {
-    const Point3& e0 = corners_[k];
-    const Point3& e1 = corners_[next(k)];
+    const std::size_t p = (k + n - 1) % n, q = next(k);
+    const Sign s = turn(p, k, q);
+    if (s == Sign::Zero)
+      reject(PolygonDefect::CollinearCorners, int(k),
+             0, "corner " + std::to_string(k) + " lies on the line through its neighbours " +
+                    std::to_string(p) + " and " + std::to_string(q) + " in the polygon's plane");
+    if (s == Sign::Negative)
+      reject(PolygonDefect::NotConvex, int(k), 0,
+             "not convex: corner " + std::to_string(k) +
+                 " is a reflex corner (the boundary turns the other way there)");
+  }
+  // Then every corner strictly left of every edge: rejects stars, which turn the same way at
+  // every corner but wind around more than once. Quadratic.
+  for (std::size_t k = 0; k < n; ++k) {
     for (std::size_t j = 0; j < n; ++j) {
       if (j == k || j == next(k)) continue;
-      const Sign s = projected_orientation_ *
-                     orient2d(e0[u], e0[v], e1[u], e1[v], corners_[j][u], corners_[j][v]);
+      const Sign s = turn(k, next(k), j);
       if (s == Sign::Positive) continue;
-      if (s == Sign::Zero && j == next(next(k)))
-        reject(PolygonDefect::CollinearCorners, int(next(k)), 0,
-               "corner " + std::to_string(next(k)) + " lies on the line through its neighbours " +
-                   std::to_string(k) + " and " + std::to_string(j) + " in the polygon's plane");
       reject(PolygonDefect::NotConvex, int(j), 0,
-             "not convex: corner " + std::to_string(j) + (s == Sign::Zero ? " lies on" : " is outside") +
-                 " the line of edge " + std::to_string(k) + "-" + std::to_string(next(k)) +
-                 " (corners must go around a convex polygon in order)");
+             "not convex: corner " + std::to_string(j) +
+                 (s == Sign::Zero ? " lies on" : " is outside") + " the line of edge " +
+                 std::to_string(k) + "-" + std::to_string(next(k)) +
+                 " (the corners wind around more than once, or cross)");
     }
   }
 

@@ -1,6 +1,7 @@
 #include "dfnkit/kernel/rib_plane.h"
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "dfnkit/kernel/check.h"
@@ -51,9 +52,13 @@ Point3 construct_rib_plane_intersection(const PlaneClassifier& plane, const Poin
 
 RibSnapQuery query_rib_snap(const PlaneClassifier& plane, const Point3& s, const Point3& t,
                             double tol) {
-  if (!(tol >= 0) || !std::isfinite(tol))
+  if (!(tol >= 0) || !std::isfinite(tol)) {
+    std::ostringstream got;
+    got.precision(17);
+    got << tol;
     throw InputError("rib snapping: the distance tolerance must be finite and >= 0, got " +
-                     std::to_string(tol));
+                     got.str());
+  }
   const ExactNumber u = exact_parameter(plane, s, t);
   const auto d = to_exact(t) - to_exact(s);
   const ExactNumber len2 = d.squared_length();

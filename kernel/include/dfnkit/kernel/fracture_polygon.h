@@ -5,7 +5,9 @@
 /// The canonical plane passes exactly through three corners, chosen from the corner set
 /// alone (so rotating or reversing the corner list chooses the same three): A = the
 /// lexicographically smallest corner, B = the corner farthest from A, C = the corner farthest
-/// from the line AB; they are stored in the polygon's cyclic order starting from the
+/// from the line AB (distances measured in rounded arithmetic, scaled so that any magnitude
+/// works; should rounding put C exactly on the line AB in a sliver polygon, the first corner
+/// in lexicographic order that is exactly off that line is taken); they are stored in the polygon's cyclic order starting from the
 /// lexicographically smallest of the three. Its normal follows the corner order by the
 /// right-hand rule, so reversing the corners flips every side.
 ///
@@ -61,7 +63,8 @@ class FracturePolygon {
   /// The canonical plane as an exact CGAL plane (same orientation).
   Epeck::Plane_3 exact_plane() const;
 
-  /// Coordinate axis (0, 1, 2) dropped by 2D tests: the normal's largest component.
+  /// Coordinate axis (0, 1, 2) dropped by 2D tests: the exact normal's largest component in
+  /// absolute value (the first such axis on ties).
   int projection_axis() const { return axis_; }
   /// Orientation of the corners in the projection (coordinates axis+1, axis+2, cyclically).
   Sign projected_orientation() const { return projected_orientation_; }
