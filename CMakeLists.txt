@@ -25,6 +25,7 @@ find_package(CGAL 5.5 REQUIRED)
 
 include(GNUInstallDirs)
 add_subdirectory(kernel)
+add_subdirectory(converters)
 if(DFNKIT_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

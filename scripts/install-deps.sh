@@ -6,10 +6,13 @@ set -euo pipefail
 packages=(
   # toolchain
   cmake make g++ clang libclang-rt-14-dev
-  # libraries: CGAL (LGPL kernel parts) with GMP/MPFR, JSON for the examples
-  libcgal-dev libgmp-dev libmpfr-dev libboost-dev nlohmann-json3-dev
+  # libraries: CGAL (LGPL kernel parts) with GMP/MPFR; JSON, command line, Exodus II
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev nlohmann-json3-dev libcli11-dev
+  libexodusii-dev libnetcdf-dev
   # tests and benchmarks
   catch2 librapidcheck-dev libbenchmark-dev
+  # independent readers our files are checked against
+  gmsh python3-gmsh python3-meshio python3-numpy python3-netcdf4
 )
 
 missing=()

@@ -29,8 +29,25 @@ foreach(module orient plane_classifier fracture_polygon point_in_polygon segment
   dfnkit_add_test(${module})
 endforeach()
 
+# Converters. Tests that cross-check with independent readers run Debian's python3 (meshio,
+# gmsh): DFNKIT_PYTHON, not whatever python3 comes first on PATH.
+find_program(DFNKIT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+foreach(module mesh msh vtu exodus fracture_list box)
+  dfnkit_add_test(${module} dfnkit::converters)
+  target_compile_definitions(test_${module} PRIVATE DFNKIT_PYTHON="${DFNKIT_PYTHON}"
+                             DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
+endforeach()
+
 # The installed package works for another project: find_package(dfnkit) + dfnkit::kernel.
 add_test(NAME "package: find_package(dfnkit) from an installed tree"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/consumer_scratch)
 set_tests_properties("package: find_package(dfnkit) from an installed tree" PROPERTIES TIMEOUT 600)
+
+# The command-line tool, run as a subprocess.
+add_executable(test_dfnconvert test_dfnconvert.cpp $<TARGET_OBJECTS:dfnkit_test_main>)
+target_link_libraries(test_dfnconvert PRIVATE Catch2::Catch2)
+target_compile_definitions(test_dfnconvert PRIVATE DFNCONVERT="$<TARGET_FILE:dfnconvert>"
+                           DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
+add_dependencies(test_dfnconvert dfnconvert)
+catch_discover_tests(test_dfnconvert TEST_PREFIX "dfnconvert: ")
