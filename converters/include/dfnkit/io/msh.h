@@ -33,6 +33,12 @@
 ///   first cell of the highest dimension (node order is kept exactly), so node-to-entity
 ///   classification is not preserved.
 ///
+/// Not taken (each a ParseError that says so): MSH 1, 3 and 4.0 files, partitioned 4.1 meshes
+/// (`$PartitionedEntities`), a data size other than 8 (32-bit machines' binary files).
+/// Lenient: tokens may be spread over lines, blank lines and CRLF line ends and
+/// a UTF-8 byte order mark are accepted, header min/max tags are not checked, an element
+/// block's entity need not be listed in `$Entities`.
+///
 /// Errors: bad input throws ParseError (file and line, or byte offset in binary files);
 /// a file that cannot be opened throws FileError. Counts in headers are checked against the
 /// bytes left before anything is allocated, so a corrupt count cannot exhaust memory.
