@@ -12,3 +12,9 @@ target_compile_options(bench_kernel PRIVATE -ffp-contract=off -Wall -Wextra)
 add_executable(make_box_msh make_box_msh.cpp)
 target_link_libraries(make_box_msh PRIVATE dfnkit::converters)
 target_compile_options(make_box_msh PRIVATE -Wall -Wextra)
+
+# A survey of the mesher on random networks with large tolerances (refusals, holes, retries,
+# check failures); not a timing benchmark. See docs/mesher.md.
+add_executable(random_networks random_networks.cpp)
+target_link_libraries(random_networks PRIVATE dfnkit::mesher dfnkit::converters)
+target_compile_options(random_networks PRIVATE -Wall -Wextra)

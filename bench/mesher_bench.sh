@@ -8,7 +8,8 @@
 # table41: thesis Table 4.1, one triangle (1.05,1.15,-1.2) (-1.1,1.05,1.05) (1.05,-1.2,1.15)
 #          across n^3 hexahedra of [-1,1]^3, n = 2, 4, 8, 16, 32, 64, 100.
 # table42: thesis Table 4.2, m = 1, 3, 5, ..., 27 axis-parallel squares per axis at (j+1/2)/m
-#          of the unit cube, each slightly larger than the cube, truncated, in a 3x3x3 box.
+#          of the unit cube, each slightly larger than the cube, truncated, in a 3x3x3 box;
+#          then m = 28 (84 fractures: the issue's goal is under 5 s at 84).
 # case4:   Berre et al. case 4 with the thesis' own input (fl_case4.json: PreRefine 1, 52
 #          fractures; its repeated index renumbered).
 # Build first: cmake --preset release && cmake --build --preset release --target dfnconvert
@@ -53,7 +54,7 @@ if [[ $what == table42 || $what == all ]]; then
   echo "## Table 4.2: 3m axis-parallel squares in a 3x3x3 box of the unit cube (truncated), whole run"
   echo "| m | fractures | tetrahedra | median s | peak MiB |"
   echo "|---|---|---|---|---|"
-  for m in 1 3 5 7 9 11 13 15 17 19 21 23 25 27; do
+  for m in 1 3 5 7 9 11 13 15 17 19 21 23 25 27 28; do
     python3 - "$m" >"$work/t42.csv" <<'PY'
 import sys
 m = int(sys.argv[1]); lo, hi = -0.01, 1.01

@@ -7,6 +7,7 @@ set(_dfnkit_mesher_sources
   src/topology.cpp
   src/skeleton_mesh.cpp
   src/fracture_insertion.cpp
+  src/small_fracture.cpp
   src/two_scale_mesh.cpp
   src/uniform_refinement.cpp
   src/tetrahedral_split.cpp

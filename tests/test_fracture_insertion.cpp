@@ -9,6 +9,7 @@
 #include "dfnkit/kernel/error.h"
 #include "dfnkit/kernel/orient.h"
 #include "dfnkit/mesher/fracture_insertion.h"
+#include "dfnkit/mesher/small_fracture.h"
 
 using namespace dfn;
 using namespace dfn::mesher;
@@ -279,13 +280,22 @@ TEST_CASE("two crossing fractures and a third through existing nodes") {
   CHECK(total == Approx(1.0).epsilon(1e-12));
 }
 
-TEST_CASE("a fracture crossing no rib is left out with a warning") {
+TEST_CASE("a truncated fracture crossing no rib is left out with a warning") {
+  // (Extended and recovered ones are meshed: see the small-fracture cases at the end.)
   SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
-  Fracture f = square_at_z(3, 0.3, 0.1, 0.2, io::FractureLimit::Extended);
+  const std::size_t nodes = sk.node_count(), faces = sk.face_count();
+  Fracture f = square_at_z(3, 0.3, 0.1, 0.2, io::FractureLimit::Truncated);
   insert_fracture(sk, f, {});
   CHECK(f.surface.empty());
+  CHECK(f.no_rib_crossing);
+  CHECK(f.cut_polyhedra == 0);
+  CHECK(sk.node_count() == nodes);
+  CHECK(sk.face_count() == faces);
+  CHECK(alive(sk) == 8);
   REQUIRE(f.warnings.size() == 1);
-  CHECK_THAT(f.warnings[0], Catch::Contains("fracture 3") && Catch::Contains("crosses no rib"));
+  CHECK_THAT(f.warnings[0], Catch::Contains("fracture 3") && Catch::Contains("crosses no rib") &&
+                                Catch::Contains("truncated") && Catch::Contains("recovered or extended"));
+  require_valid(sk);
 }
 
 TEST_CASE("recovered limits cut the extended surface back to the polygon") {
@@ -364,4 +374,354 @@ TEST_CASE("TolAngle: no refined face keeps an angle below it at a new node, snap
   }
   CHECK(snapped);  // the large tolerances snap points
   CHECK(kept);     // and the smaller ones keep new nodes whose angles were checked
+}
+
+// --- thesis 3.3.2: revert, break down to tetrahedra, retry ------------------------------------
+
+namespace {
+
+double alive_volume(const SkeletonMesh& sk) {
+  double v = 0;
+  for (Index p = 0; p < Index(sk.polyhedron_count()); ++p)
+    if (sk.polyhedron(p).alive) v += shell_volume(sk, p);
+  return v;
+}
+
+// Largest distance of a surface node to the fracture's plane, and whether every surface
+// face separates two different polyhedra.
+double surface_distance(const SkeletonMesh& sk, const Fracture& f, bool& separates) {
+  std::vector<Index> leaves;
+  for (Index g : f.surface) sk.youngest_faces(g, leaves);
+  const Point3 n = f.polygon.normal_inexact();
+  const double len = kernel::norm_inexact(n);
+  double worst = 0;
+  separates = true;
+  for (Index g : leaves) {
+    const Face& fc = sk.face(g);
+    separates &= fc.polyhedra[0] != fc.polyhedra[1];
+    for (int k = 0; k < fc.corner_count(); ++k) {
+      const Point3 d = kernel::sub_inexact(sk.node(fc.nodes[k]), f.polygon.corner(0));
+      worst = std::max(worst, std::abs(kernel::dot_inexact(d, n)) / len);
+    }
+  }
+  return worst;
+}
+
+bool any_left_out(const Fracture& f) {
+  for (const auto& w : f.warnings)
+    if (w.find("left out") != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("thesis 3.3.2: a cut that snapping makes unmeshable is meshed again in tetrahedra") {
+  // Found by a random search: with TolDist 0.1 the sub-polygon of one pyramid does not
+  // project to a simple polygon; left as it is, that piece is a hole in the surface.
+  const std::vector<Point3> tri{{-0.06273821219957387, 0.8625963625187263, -0.41238315366649614},
+                                {-0.5224697998465234, -0.4882184237180241, 0.818276966553163},
+                                {1.1005538895406572, 0.5218268218183955, 1.1840827046332687}};
+  double area[2] = {0, 0};
+  for (int retry = 0; retry < 2; ++retry) {
+    INFO("retry " << retry);
+    SkeletonMesh sk = box_skeleton(io::CellType::Pyramid, 1, 1, 2);
+    Fracture f{kernel::FracturePolygon(tri)};
+    f.limit = io::FractureLimit::Extended;
+    InsertionOptions o;
+    o.tol_dist = 0.1;
+    o.tol_angle = 0;
+    o.min_dihedral = retry ? 0.0 : -1.0;
+    insert_fracture(sk, f, o);
+    require_valid(sk);
+    CHECK(alive_volume(sk) == Approx(1.0).epsilon(1e-12));
+    bool separates = false;
+    CHECK(surface_distance(sk, f, separates) <= o.tol_dist);
+    CHECK(separates);
+    area[retry] = surface_area(sk, f);
+    if (retry) {
+      CHECK(f.retried_polyhedra == 1);
+      CHECK(f.retried_for_angle == 0);
+      CHECK_FALSE(any_left_out(f));
+    } else {
+      CHECK(f.retried_polyhedra == 0);
+      CHECK(any_left_out(f));
+    }
+  }
+  CHECK(area[1] > area[0] + 1e-3);  // the hole is filled
+}
+
+TEST_CASE("thesis 3.3.2: MinDihedral breaks down the polyhedra whose cut is sharp; the surface stays") {
+  // z = 0.45 + 0.2 x crosses the face z = 0.5 at 11.3 degrees.
+  const std::vector<Point3> quad{{-1, -1, 0.25}, {2, -1, 0.85}, {2, 2, 0.85}, {-1, 2, 0.25}};
+  double area[2] = {0, 0};
+  std::size_t alive_count[2] = {0, 0};
+  for (int sharp = 0; sharp < 2; ++sharp) {
+    INFO("min_dihedral " << (sharp ? 0.3 : 0.0));
+    SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
+    Fracture f{kernel::FracturePolygon(quad)};
+    f.limit = io::FractureLimit::Extended;
+    InsertionOptions o;
+    o.min_dihedral = sharp ? 0.3 : 0.0;
+    insert_fracture(sk, f, o);
+    require_valid(sk);
+    CHECK(alive_volume(sk) == Approx(1.0).epsilon(1e-12));
+    bool separates = false;
+    CHECK(surface_distance(sk, f, separates) <= o.tol_dist);
+    CHECK(separates);
+    area[sharp] = surface_area(sk, f);
+    alive_count[sharp] = alive(sk);
+    if (sharp) {
+      CHECK(f.retried_polyhedra > 0);
+      CHECK(f.retried_for_angle == f.retried_polyhedra);
+    } else {
+      CHECK(f.retried_polyhedra == 0);
+    }
+  }
+  CHECK(area[1] == Approx(area[0]).epsilon(1e-12));
+  CHECK(alive_count[1] > alive_count[0]);  // tetrahedra replaced the sharp pieces
+}
+
+// --- fractures that cross no rib (thesis chapter 5, first limitation) -------------------------
+
+namespace {
+
+double total_volume(const SkeletonMesh& sk) {
+  double total = 0;
+  for (Index p = 0; p < Index(sk.polyhedron_count()); ++p)
+    if (sk.polyhedron(p).alive) total += shell_volume(sk, p);
+  return total;
+}
+
+double polygon_area(const std::vector<Point3>& c) {
+  Point3 n{0, 0, 0};
+  for (std::size_t k = 1; k + 1 < c.size(); ++k) {
+    const Point3 w = kernel::cross_inexact(kernel::sub_inexact(c[k], c[0]), kernel::sub_inexact(c[k + 1], c[0]));
+    n = {n.x + w.x, n.y + w.y, n.z + w.z};
+  }
+  return 0.5 * kernel::norm_inexact(n);
+}
+
+// Every node of the surface lies in the convex polygon `c` (projected along z, with slack
+// `eps` for rounded cut points) and every surface face is youngest and has its two sides
+// in different polyhedra.
+void require_surface_within(const SkeletonMesh& sk, const Fracture& f, const std::vector<Point3>& c, double eps) {
+  std::vector<Index> leaves;
+  for (Index g : f.surface) sk.youngest_faces(g, leaves);
+  REQUIRE(!leaves.empty());
+  for (Index g : leaves) {
+    const Face& fc = sk.face(g);
+    CHECK(fc.polyhedra[0] != fc.polyhedra[1]);
+    for (int k = 0; k < fc.corner_count(); ++k) {
+      const Point3& p = sk.node(fc.nodes[k]);
+      for (std::size_t j = 0; j < c.size(); ++j) {
+        const Point3 &a = c[j], &b = c[(j + 1) % c.size()];
+        const double cr = (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+        const double len = std::hypot(b.x - a.x, b.y - a.y);
+        CHECK(cr / len >= -eps);  // the corners are counter-clockwise seen from +z
+      }
+    }
+  }
+}
+
+Fracture polygon_fracture(int index, std::vector<Point3> c, io::FractureLimit limit) {
+  Fracture f{kernel::FracturePolygon(std::move(c))};
+  f.index = index;
+  f.limit = limit;
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("locate_in_polyhedron: the convex test and ray parity agree, the cells tile the box") {
+  for (auto type : {io::CellType::Hexahedron, io::CellType::Tetrahedron, io::CellType::Prism, io::CellType::Pyramid}) {
+    INFO(int(type));
+    SkeletonMesh sk = box_skeleton(type, 2, 2, 2);
+    std::vector<Index> all;
+    for (Index p = 0; p < Index(sk.polyhedron_count()); ++p) all.push_back(p);
+    // Points on a grid of step 1/8 (on faces, ribs and nodes of the cells) and generic ones.
+    std::vector<Point3> points;
+    for (int i = 0; i <= 8; ++i)
+      for (int j = 0; j <= 8; j += 2)
+        for (int k = 0; k <= 8; k += 4) points.push_back({i / 8.0, j / 8.0, k / 8.0});
+    std::uint64_t x = 12345;
+    auto next = [&] {
+      x = x * 6364136223846793005ull + 1442695040888963407ull;
+      return double(x >> 11) / double(1ull << 53);
+    };
+    for (int n = 0; n < 300; ++n) points.push_back({next(), next(), next()});
+    std::size_t inside = 0, boundary = 0;
+    for (const Point3& q : points) {
+      int in = 0, on = 0;
+      for (Index p : all) {
+        const auto a = locate_in_polyhedron(sk, p, q);
+        const auto b = locate_in_polyhedron(sk, p, q, true);
+        INFO("polyhedron " << p << " point " << q.x << ' ' << q.y << ' ' << q.z);
+        REQUIRE(a == b);
+        in += a == PointLocation::Inside;
+        on += a == PointLocation::Boundary;
+      }
+      // Exactly one cell has q inside, or at least two have it on their boundary (at least
+      // one on the domain's boundary).
+      CHECK(((in == 1 && on == 0) || (in == 0 && on >= 1)));
+      if (q.x > 0 && q.x < 1 && q.y > 0 && q.y < 1 && q.z > 0 && q.z < 1) CHECK((in == 1 || on >= 2));
+      inside += in;
+      boundary += on > 0;
+      const auto found = polyhedra_containing(sk, all, q);
+      CHECK(found.size() == std::size_t(in + on));
+    }
+    CHECK(inside > 200);   // most random points are inside a cell
+    CHECK(boundary > 50);  // the grid points lie on faces, ribs or nodes
+    for (Index p : all) CHECK(locate_in_polyhedron(sk, p, {1.5, 0.5, 0.5}, true) == PointLocation::Outside);
+  }
+}
+
+TEST_CASE("a small triangle inside one hexahedron: extended takes the cell's section, recovered the triangle") {
+  // Plane z = 0.15 + 0.1 x + 0.15 y; in cell [0, 0.5]^3 of a 2x2x2 box it crosses the four
+  // vertical ribs at heights 0.15 to 0.275, and the triangle crosses no rib.
+  const std::vector<Point3> tri{{0.1, 0.1, 0.175}, {0.4, 0.15, 0.2125}, {0.2, 0.4, 0.23}};
+  const double section = 0.25 * std::sqrt(1 + 0.01 + 0.0225);
+  for (auto limit : {io::FractureLimit::Extended, io::FractureLimit::Recovered}) {
+    INFO(int(limit));
+    SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
+    Fracture f = polygon_fracture(7, tri, limit);
+    insert_fracture(sk, f, InsertionOptions{1e-9, 1e-9});
+    require_valid(sk);
+    CHECK(f.no_rib_crossing);
+    CHECK(f.in_bounds_ribs == 0);
+    CHECK(f.straddling_ribs == 9);
+    CHECK(f.cut_polyhedra == 1);
+    CHECK(f.warnings.empty());
+    CHECK(total_volume(sk) == Approx(1.0).epsilon(1e-13));
+    if (limit == io::FractureLimit::Extended) {
+      CHECK(f.split_ribs == 4);
+      CHECK(alive(sk) == 9);
+      CHECK(surface_area(sk, f) == Approx(section).epsilon(1e-12));
+    } else {
+      CHECK(surface_area(sk, f) == Approx(polygon_area(tri)).epsilon(1e-10));
+      require_surface_within(sk, f, tri, 1e-12);
+    }
+  }
+}
+
+TEST_CASE("a small polygon across the face between two cells, crossing no rib") {
+  // At z = 0.3, x in [0.4, 0.6], y in [0.1, 0.2]: its edges cross the face x = 0.5 between
+  // cells (0, 0, 0) and (1, 0, 0), away from that face's ribs.
+  const std::vector<Point3> quad{{0.4, 0.1, 0.3}, {0.6, 0.1, 0.3}, {0.6, 0.2, 0.3}, {0.4, 0.2, 0.3}};
+  for (auto limit : {io::FractureLimit::Extended, io::FractureLimit::Recovered}) {
+    INFO(int(limit));
+    SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
+    Fracture f = polygon_fracture(1, quad, limit);
+    insert_fracture(sk, f, InsertionOptions{1e-9, 1e-9});
+    require_valid(sk);
+    CHECK(f.no_rib_crossing);
+    CHECK(f.cut_polyhedra == 2);
+    CHECK(f.warnings.empty());
+    CHECK(total_volume(sk) == Approx(1.0).epsilon(1e-13));
+    if (limit == io::FractureLimit::Extended) {
+      CHECK(f.split_ribs == 6);
+      CHECK(alive(sk) == 10);
+      CHECK(surface_area(sk, f) == Approx(0.5).epsilon(1e-13));
+    } else {
+      CHECK(surface_area(sk, f) == Approx(0.02).epsilon(1e-10));
+      require_surface_within(sk, f, quad, 1e-12);
+    }
+  }
+}
+
+TEST_CASE("a small polygon in the plane of a face, inside it: that face is incorporated") {
+  // z = 0.5 is the face between the layers; nodes on the plane count as below, so the upper
+  // cell's section is its bottom face. The polygon touches no face's interior elsewhere.
+  const std::vector<Point3> quad{{0.1, 0.1, 0.5}, {0.2, 0.1, 0.5}, {0.2, 0.2, 0.5}, {0.1, 0.2, 0.5}};
+  for (auto limit : {io::FractureLimit::Extended, io::FractureLimit::Recovered}) {
+    INFO(int(limit));
+    SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
+    Fracture f = polygon_fracture(2, quad, limit);
+    insert_fracture(sk, f, InsertionOptions{1e-9, 1e-9});
+    require_valid(sk);
+    CHECK(f.no_rib_crossing);
+    CHECK(f.cut_polyhedra == 1);
+    CHECK(f.snapped_points == 4);  // the upper cell's vertical ribs, at their lower ends
+    CHECK(f.incorporated_faces == 1);
+    CHECK(f.warnings.empty());
+    CHECK(alive(sk) == 8);
+    if (limit == io::FractureLimit::Extended) {
+      CHECK(f.split_ribs == 0);
+      CHECK(surface_area(sk, f) == Approx(0.25).epsilon(1e-13));
+    } else {
+      CHECK(surface_area(sk, f) == Approx(0.01).epsilon(1e-10));
+      require_surface_within(sk, f, quad, 1e-12);
+    }
+  }
+}
+
+TEST_CASE("a small tilted triangle inside a tetrahedron, prism or pyramid cell") {
+  for (auto type : {io::CellType::Tetrahedron, io::CellType::Prism, io::CellType::Pyramid}) {
+    for (auto limit : {io::FractureLimit::Extended, io::FractureLimit::Recovered}) {
+      INFO(int(type) << " limit " << int(limit));
+      SkeletonMesh sk = box_skeleton(type, 2, 2, 2);
+      const std::size_t alive_before = alive(sk);
+      // Around the centroid of coarse element 3's corners, 1e-3 wide, tilted.
+      const CoarseElement& ce = sk.coarse(3);
+      const int corners = type == io::CellType::Tetrahedron ? 4 : type == io::CellType::Prism ? 6 : 5;
+      Point3 c{0, 0, 0};
+      for (int k = 0; k < corners; ++k) {
+        const Point3& p = sk.node(ce.nodes[k]);
+        c = {c.x + p.x / corners, c.y + p.y / corners, c.z + p.z / corners};
+      }
+      const std::vector<Point3> tri{{c.x - 1e-3, c.y - 5e-4, c.z - 2e-4},
+                                    {c.x + 1e-3, c.y - 3e-4, c.z + 1e-4},
+                                    {c.x + 1e-4, c.y + 1e-3, c.z + 3e-4}};
+      Fracture f = polygon_fracture(5, tri, limit);
+      insert_fracture(sk, f, InsertionOptions{1e-9, 1e-9});
+      require_valid(sk);
+      CHECK(f.no_rib_crossing);
+      CHECK(f.cut_polyhedra == 1);
+      CHECK(f.warnings.empty());
+      CHECK(alive(sk) == alive_before + 1);
+      CHECK(total_volume(sk) == Approx(1.0).epsilon(1e-13));
+      const double area = surface_area(sk, f);
+      if (limit == io::FractureLimit::Extended) CHECK(area > 10 * polygon_area(tri));
+      else CHECK(area == Approx(polygon_area(tri)).epsilon(1e-8));
+      // The surface lies in coarse element 3: both its sides are pieces of it.
+      std::vector<Index> leaves;
+      for (Index g : f.surface) sk.youngest_faces(g, leaves);
+      for (Index g : leaves)
+        for (Index p : sk.face(g).polyhedra) CHECK(sk.polyhedron(p).coarse == 3);
+    }
+  }
+}
+
+TEST_CASE("a fracture crossing no rib outside the mesh, or whose plane misses it, is left out") {
+  for (double z : {0.3, 5.0}) {
+    INFO("z = " << z);
+    SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
+    const std::size_t nodes = sk.node_count();
+    Fracture f = polygon_fracture(4, {{2.0, 0.1, z}, {2.1, 0.1, z}, {2.05, 0.2, z}}, io::FractureLimit::Extended);
+    insert_fracture(sk, f, {});
+    CHECK(f.no_rib_crossing);
+    CHECK(f.surface.empty());
+    CHECK(sk.node_count() == nodes);
+    CHECK(alive(sk) == 8);
+    REQUIRE(f.warnings.size() == 1);
+    CHECK_THAT(f.warnings[0], Catch::Contains("fracture 4") && Catch::Contains("outside"));
+    require_valid(sk);
+  }
+}
+
+TEST_CASE("two small fractures in one cell, the second in a piece the first made") {
+  // a (z = 0.2) splits cell (0, 0, 0) in two; b (x = 0.2, above a) lies in the upper piece,
+  // whose shell has a's refined faces, and crosses none of their ribs.
+  SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
+  Fracture a = polygon_fracture(0, {{0.1, 0.1, 0.2}, {0.4, 0.1, 0.2}, {0.25, 0.4, 0.2}}, io::FractureLimit::Recovered);
+  Fracture b = polygon_fracture(1, {{0.2, 0.15, 0.25}, {0.2, 0.35, 0.25}, {0.2, 0.25, 0.45}}, io::FractureLimit::Recovered);
+  insert_fracture(sk, a, InsertionOptions{1e-9, 1e-9});
+  require_valid(sk);
+  insert_fracture(sk, b, InsertionOptions{1e-9, 1e-9});
+  require_valid(sk);
+  CHECK(a.no_rib_crossing);
+  CHECK(b.no_rib_crossing);
+  CHECK(surface_area(sk, a) == Approx(0.3 * 0.3 / 2).epsilon(1e-10));
+  CHECK(surface_area(sk, b) == Approx(0.2 * 0.2 / 2).epsilon(1e-10));
+  CHECK(b.cut_polyhedra == 1);
+  CHECK(total_volume(sk) == Approx(1.0).epsilon(1e-13));
 }

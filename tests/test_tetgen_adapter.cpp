@@ -508,6 +508,38 @@ TEST_CASE("a self-intersecting shell throws TetgenError") {
   check_mesh(unit_cube(), tetrahedralize_shell(unit_cube()));
 }
 
+TEST_CASE("an internal assertion of TetGen is a TetgenError, not an abort") {
+  // A folded shell from a random network (before TolAngle snaps were bounded): TetGen 1.5
+  // stops on an assert (in insphere_s(); the C library prints the message).
+  Shell s;
+  s.points = {
+      {0.031795136097482649, 0.33333333333333331, 0.038337452423841595},
+      {0.034757639556123668, 0.33333333333333331, 0.034757639556123668},
+      {0.027127590808585882, 0.31991535872883781, 0.027127590808585882},
+      {0, 0.31243360170802886, 0.050512443656195984},
+      {0, 0.27220959214796075, 0},
+      {0.19400551740379801, 0.23737342579770834, 0.19400551740379801},
+      {0, 0, 0},
+      {0.27738229682524151, 0.18492153121682767, 0.27738229682524151},
+      {0.14251680081378848, 0.16796712891392143, 0.25195069337088216},
+      {0, 0.15005085494185277, 0.22507628241277919},
+      {0.041469024531025571, 0.33333333333333331, 0.041469024531025571}};
+  s.triangles = {{0, 1, 2}, {3, 0, 2}, {4, 3, 2}, {2, 5, 6}, {2, 6, 4}, {5, 7, 6}, {8, 6, 7}, {8, 9, 6}, {5, 10, 9}, {5, 9, 8}, {8, 7, 5}, {3, 6, 9}, {3, 4, 6}, {3, 9, 0}, {9, 10, 0}, {1, 10, 2}, {10, 5, 2}, {0, 10, 1}};
+  try {
+    tetrahedralize_shell(s);
+    FAIL("no exception");
+  } catch (const TetgenError& e) {
+    CHECK(e.code() == 11);
+    CHECK_THAT(std::string(e.what()), Catch::Contains("internal assertion"));
+  } catch (const ShellError& e) {
+    FAIL("the shell passes validation: " << e.what());
+  }
+  // And TetGen stays usable, twice over (abort() must be trappable again).
+  check_mesh(unit_cube(), tetrahedralize_shell(unit_cube()));
+  CHECK_THROWS_AS(tetrahedralize_shell(s), TetgenError);
+  check_mesh(unit_cube(), tetrahedralize_shell(unit_cube()));
+}
+
 TEST_CASE("options: switches and range checks") {
   TetrahedralizeOptions o;
   CHECK(tetgen_switches(o) == "pYMzQ");

@@ -165,7 +165,7 @@ TEST_CASE("random networks in random small boxes are valid by the two-scale chec
     const int nx = *rc::gen::inRange(1, 4), ny = *rc::gen::inRange(1, 4), nz = *rc::gen::inRange(1, 3);
     const io::Mesh coarse = box(types[type_pick], nx, ny, nz);
     io::FractureList list;
-    const int nf = *rc::gen::inRange(1, 5);
+    const int nf = *rc::gen::inRange(1, 7);  // 1 to 6 fractures
     for (int i = 0; i < nf; ++i) {
       auto coord = [] { return *rc::gen::inRange(0, 1000) / 1000.0; };
       const Point3 c{coord(), coord(), coord()};
@@ -268,4 +268,84 @@ TEST_CASE("Berre case 4: the 106 contacts of the field network, T-terminations w
   CHECK(b.ok);
   CHECK(b.pairs == 106);
   CHECK(b.with_path == 106);
+}
+
+TEST_CASE("fractures that cross no rib: inside a cell, across a face, in a face's plane; truncated left out") {
+  for (auto type : {io::CellType::Hexahedron, io::CellType::Prism}) {
+    INFO(int(type));
+    const io::Mesh coarse = box(type, 2, 2, 2);
+    io::FractureList list;
+    // Inside cell (0, 0, 0), tilted; recovered.
+    list.fractures.push_back(spec(0, {{0.1, 0.1, 0.175}, {0.4, 0.15, 0.2125}, {0.2, 0.4, 0.23}},
+                                  io::FractureLimit::Recovered));
+    // Across the face x = 0.5 of the upper layer, away from its ribs; extended and recovered.
+    list.fractures.push_back(spec(1, {{0.4, 0.1, 0.8}, {0.6, 0.1, 0.8}, {0.6, 0.2, 0.8}, {0.4, 0.2, 0.8}}));
+    list.fractures.push_back(spec(2, {{0.4, 0.7, 0.7}, {0.6, 0.7, 0.7}, {0.6, 0.8, 0.7}, {0.4, 0.8, 0.7}},
+                                  io::FractureLimit::Recovered));
+    // In the plane z = 0.5 between the layers, inside a face of cell (1, 1, 1).
+    list.fractures.push_back(spec(3, {{0.7, 0.6, 0.5}, {0.9, 0.6, 0.5}, {0.9, 0.9, 0.5}, {0.7, 0.9, 0.5}},
+                                  io::FractureLimit::Recovered));
+    // Truncated: left out with a warning.
+    list.fractures.push_back(spec(4, {{0.6, 0.1, 0.2}, {0.9, 0.1, 0.2}, {0.75, 0.3, 0.2}}, io::FractureLimit::Truncated));
+    TwoScaleOptions options;
+    options.tol_dist = 1e-9;
+    options.tol_angle = 0;
+    const auto r = build_two_scale_mesh(coarse, list, options);
+    io::TwoScaleCheckOptions o;
+    o.coarse = &coarse;
+    o.fractures = &list;
+    o.tol_dist = 1e-9;
+    o.tol_angle = 0;
+    const auto report = io::check_two_scale_mesh(r.mesh, o);
+    INFO(io::format_report(report));
+    // Every fracture but the truncated one has a surface and its boundary edges.
+    REQUIRE(report.fractures.size() == 5);
+    for (const auto& fr : report.fractures) {
+      INFO(fr.name);
+      CHECK(fr.ok());
+      if (fr.index == 4) CHECK(fr.triangles == 0);
+      else {
+        CHECK(fr.triangles > 0);
+        CHECK(fr.surface_boundary_edges >= 3);
+        CHECK(fr.boundary_group_edges == fr.surface_boundary_edges);
+      }
+    }
+    CHECK(report.ok());
+    std::string why;
+    CHECK(r.mesh.is_valid(&why));
+    REQUIRE(r.stats.fractures.size() == 5);
+    for (const auto& fs : r.stats.fractures) CHECK(fs.no_rib_crossing);
+    if (type == io::CellType::Hexahedron) CHECK(r.stats.fractures[1].cut_polyhedra == 2);
+    CHECK(r.stats.fractures[1].cut_polyhedra >= 2);
+    CHECK(r.stats.fractures[4].cut_polyhedra == 0);
+    bool warned = false;
+    for (const auto& w : r.stats.warnings) warned |= w.find("fracture 4 crosses no rib") != std::string::npos;
+    CHECK(warned);
+    CHECK_THAT(stats_to_json(r.stats), Catch::Contains("\"no_rib_crossing\": true"));
+  }
+}
+
+// Axis-parallel fractures at (j + 0.5) / m: their faces hold nodes that are on the plane only
+// up to rounding, so a vertex of such a face sees the face's other triangles as cones of
+// volume ~1e-16, positive and valid. The volume stage must not pick such slivers (it used
+// to: gamma min 3.5e-16 for m = 5 and 6.7e-17 for m = 7; the bounds are what the shells'
+// thin triangles allow).
+TEST_CASE("axis-parallel fractures at unrepresentable positions: no sliver cone tetrahedra") {
+  for (const auto& [m, bound] : {std::pair<int, double>{5, 0.01}, {7, 1e-4}}) {
+    INFO("m = " << m);
+    const io::Mesh coarse = box(io::CellType::Hexahedron, 2, 2, 2);
+    io::FractureList list;
+    const double lo = -0.01, hi = 1.01;
+    for (int j = 0; j < m; ++j) {
+      const double c = (j + 0.5) / m;
+      list.fractures.push_back(spec(3 * j, {{c, lo, lo}, {c, hi, lo}, {c, hi, hi}, {c, lo, hi}}, io::FractureLimit::Truncated));
+      list.fractures.push_back(spec(3 * j + 1, {{lo, c, lo}, {hi, c, lo}, {hi, c, hi}, {lo, c, hi}}, io::FractureLimit::Truncated));
+      list.fractures.push_back(spec(3 * j + 2, {{lo, lo, c}, {hi, lo, c}, {hi, hi, c}, {lo, hi, c}}, io::FractureLimit::Truncated));
+    }
+    const auto r = build_two_scale_mesh(coarse, list);
+    check(coarse, r, list);
+    CHECK(r.stats.gamma_min > bound);
+    CHECK(r.stats.star_polyhedra + r.stats.centre_star_polyhedra + r.stats.tetgen_polyhedra + r.stats.untouched_elements ==
+          r.stats.polyhedra);
+  }
 }

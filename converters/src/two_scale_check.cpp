@@ -529,6 +529,7 @@ TwoScaleCheckReport check_two_scale_mesh(const Mesh& fine, const TwoScaleCheckOp
     throw dfn::kernel::InputError("two-scale check: the mesh has " + std::to_string(tets.size()) +
                                   " tetrahedra; at most 2^30 - 1 are supported");
   const std::size_t T = tets.size();
+  std::vector<double> longest_edge_at;  // per node, the longest tetrahedron edge at it (when needed)
   std::vector<i64> coarse_id(T, -1);
   for (std::size_t t = 0; t < T; ++t) {
     const std::size_t c = std::size_t(tets[t]);
@@ -894,8 +895,24 @@ TwoScaleCheckReport check_two_scale_mesh(const Mesh& fine, const TwoScaleCheckOp
                 for (int b = 0; b < 3; ++b)
                   if (b != a) longest = std::max(longest, dfn::kernel::distance_inexact(P(q[a]), P(q[b])));
           }
-          // A TolAngle snap happens when a child's angle is below TolAngle, which moves the
-          // point by up to about tan(TolAngle) x the face's size; twice that is the allowance.
+          // A TolAngle snap moves a point along its rib by at most tan(TolAngle) x the rib's
+          // length (the mesher's bound); the rib, or its first piece, is an edge of a
+          // tetrahedron at v. Allowance: twice that bound with the longest edge at v.
+          if (longest_edge_at.empty()) {
+            longest_edge_at.assign(fine.node_count(), 0.0);
+            for (std::size_t t = 0; t < T; ++t) {
+              const i64* n = fine.cell(std::size_t(tets[t]));
+              for (int a = 0; a < 4; ++a)
+                for (int b = a + 1; b < 4; ++b) {
+                  const double e = dfn::kernel::distance_inexact(P(n[a]), P(n[b]));
+                  double& la = longest_edge_at[std::size_t(n[a])];
+                  double& lb = longest_edge_at[std::size_t(n[b])];
+                  la = std::max(la, e);
+                  lb = std::max(lb, e);
+                }
+            }
+          }
+          longest = std::max(longest, longest_edge_at[std::size_t(v)]);
           if (d <= options.tol_dist + 2 * std::tan(std::min(options.tol_angle, 1.4)) * longest) {
             ++fr.vertices_angle_snapped;
             continue;

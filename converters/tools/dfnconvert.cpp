@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
   // mesh
   std::string mesh_config, mesh_coarse, mesh_box, mesh_cells, mesh_cell_type = "hex", mesh_fractures, mesh_out,
       mesh_limit, mesh_names = "dfnkit", mesh_stats, mesh_format;
-  double mesh_tol_dist = -1, mesh_tol_angle = -1;
+  double mesh_tol_dist = -1, mesh_tol_angle = -1, mesh_min_dihedral = -1;
   int mesh_pre_refine = -1;
   bool mesh_binary = false, mesh_quality = false, mesh_renumber = false;
   auto* mesh = app.add_subcommand(
@@ -190,6 +190,11 @@ int main(int argc, char** argv) {
   mesh->add_option("--tol-dist", mesh_tol_dist, "TolDist: snap intersections closer than this to a rib end (default: config, else 1e-4)")
       ->check(CLI::NonNegativeNumber);
   mesh->add_option("--tol-angle", mesh_tol_angle, "TolAngle in radians: snap points that would make smaller angles (default: config, else 1e-4)")
+      ->check(CLI::Range(0.0, 1.5707963267948966));
+  mesh->add_option("--min-dihedral", mesh_min_dihedral,
+                   "Radians: a polyhedron whose cut would make a smaller internal dihedral angle with its faces "
+                   "is broken down to tetrahedra and its cut meshed again (thesis 3.3.2; default 0: only cuts "
+                   "that cannot be meshed are)")
       ->check(CLI::Range(0.0, 1.5707963267948966));
   mesh->add_option("--pre-refine", mesh_pre_refine, "Uniform refinements of the coarse mesh first (default: config, else 0)")
       ->check(CLI::Range(0, 6));
@@ -306,6 +311,7 @@ int main(int argc, char** argv) {
       dfn::mesher::TwoScaleOptions mo;
       mo.tol_dist = mesh_tol_dist >= 0 ? mesh_tol_dist : (cfg && cfg->tol_dist ? *cfg->tol_dist : 1e-4);
       mo.tol_angle = mesh_tol_angle >= 0 ? mesh_tol_angle : (cfg && cfg->tol_angle ? *cfg->tol_angle : 1e-4);
+      if (mesh_min_dihedral >= 0) mo.min_dihedral = mesh_min_dihedral;
       mo.names = mesh_names == "dfnmesh" ? dfn::mesher::OutputNames::Dfnmesh : dfn::mesher::OutputNames::Dfnkit;
       mo.quality = mesh_quality;
       if (tty) mo.progress = [](const std::string& s) { std::fprintf(stderr, "\r\033[Kdfnconvert: %s", s.c_str()); };

@@ -14,9 +14,11 @@
 #include "dfnkit/kernel/check.h"
 #include "dfnkit/kernel/error.h"
 #include "dfnkit/kernel/orient.h"
+#include "dfnkit/kernel/quality.h"
 #include "dfnkit/kernel/rib_plane.h"
 #include "dfnkit/kernel/rolodex.h"
 #include "dfnkit/kernel/segment_polygon.h"
+#include "dfnkit/mesher/small_fracture.h"
 #include "dfnkit/mesher/tetrahedral_split.h"
 
 namespace dfn::mesher {
@@ -213,7 +215,8 @@ std::vector<Index> select_intersected_polyhedra(const SkeletonMesh& m, const Fra
 // within tolerance (decided exactly), or when rounding lands on an end; else a candidate
 // point, which TolAngle may still snap before it becomes a node.
 void decide_intersection_points(SkeletonMesh& m, const kernel::PlaneClassifier& plane, Scratch& s,
-                                const std::vector<Index>& ribs, double tol) {
+                                const std::vector<Index>& ribs, double tol,
+                                const std::vector<std::uint8_t>* on_surface = nullptr) {
   s.rib_point.assign(m.rib_count(), kNone);
   s.rib_new.assign(m.rib_count(), 0);
   s.candidate_base = Index(m.node_count());
@@ -222,6 +225,11 @@ void decide_intersection_points(SkeletonMesh& m, const kernel::PlaneClassifier& 
   s.candidate_near_source.clear();
   for (Index r : ribs) {
     const Index a = m.rib(r).nodes[0], b = m.rib(r).nodes[1];
+    // An end already on the fracture is the intersection point.
+    if (on_surface && !on_surface->empty() && ((*on_surface)[a] || (*on_surface)[b])) {
+      s.rib_point[r] = (*on_surface)[a] ? a : b;
+      continue;
+    }
     const Point3 A = m.node(a), B = m.node(b);
     const auto snap = kernel::snap_rib_to_plane(plane, A, B, tol);
     const auto& q = snap.query;
@@ -419,7 +427,8 @@ bool face_cut_loop(const SkeletonMesh& m, const Scratch& s, Index g, std::vector
 
 // Thesis 3.2.6, TolAngle: while a child of an intersected face would have an interior angle
 // below tol_angle, the candidate point of that child nearest the small angle snaps to the
-// nearer end of its rib. Snapping on a rib changes every face around it, so faces are
+// nearer end of its rib, unless that moves it by more than tan(tol_angle) x the rib's length.
+// Snapping on a rib changes every face around it, so faces are
 // revisited until none changes; each snap moves a point from a rib to a node, so it ends.
 // Angles are quality measures (rounded); the topology stays decided by exact predicates.
 void impose_tol_angle(const SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>& faces,
@@ -464,7 +473,14 @@ void impose_tol_angle(const SkeletonMesh& m, Fracture& f, Scratch& s, const std:
         if (pick < 0) continue;  // only existing nodes: nothing may move
         const std::size_t c = std::size_t(ch.nodes[pick] - s.candidate_base);
         const Index r = s.candidate_rib[c];
-        s.rib_point[r] = m.rib(r).nodes[s.candidate_near_source[c] ? 0 : 1];
+        // A snap moves the point at most tan(TolAngle) x the rib's length: in a thin face an
+        // angle is small even far from the corner, and snapping there would move the
+        // surface by up to the face's size.
+        const Index near_end = m.rib(r).nodes[s.candidate_near_source[c] ? 0 : 1];
+        const double moved = kernel::distance_inexact(at(ch.nodes[pick]), m.node(near_end));
+        const double length = kernel::distance_inexact(m.node(m.rib(r).nodes[0]), m.node(m.rib(r).nodes[1]));
+        if (moved > std::tan(tol_angle) * length) continue;
+        s.rib_point[r] = near_end;
         s.rib_new[r] = 0;
         ++f.angle_snaps;
         changed = true;
@@ -536,7 +552,7 @@ Index try_face_incorporation(const SkeletonMesh& m, const std::vector<Index>& no
 }
 
 // Triangles of a sub-polygon (node loop), without new nodes and without splitting its edges:
-// one triangle, the better diagonal of a convex quadrilateral, or CGAL's constrained Delaunay
+// one triangle, the better valid diagonal of a quadrilateral, or CGAL's constrained Delaunay
 // triangulation of the loop projected on the fracture's coordinate plane.
 // Empty when the loop does not project to a simple polygon along `axis`.
 std::vector<std::array<Index, 3>> triangulate_sub_polygon(const SkeletonMesh& m, int axis,
@@ -546,7 +562,40 @@ std::vector<std::array<Index, 3>> triangulate_sub_polygon(const SkeletonMesh& m,
   auto coord = [&](Index node, int a) { const Point3& p = m.node(node); return a == 0 ? p.x : a == 1 ? p.y : p.z; };
   std::vector<std::array<Index, 3>> out;
   if (n == 3) {
-    out.push_back({v[0], v[1], v[2]});
+    // Not when its corners are collinear (snapping or rounding can do that): no projection
+    // of it is a triangle.
+    const Point3 &a = m.node(v[0]), &b = m.node(v[1]), &c = m.node(v[2]);
+    bool flat = true;
+    for (int k = 0; k < 3 && flat; ++k) {
+      const int p = (k + 1) % 3, q = (k + 2) % 3;
+      flat = kernel::orient2d(a[p], a[q], b[p], b[q], c[p], c[q]) == kernel::Sign::Zero;
+    }
+    if (!flat) out.push_back({v[0], v[1], v[2]});
+    return out;
+  }
+  if (n == 4) {
+    // A quadrilateral: the diagonal whose two triangles keep the loop's orientation in the
+    // projection (exactly), the one with the larger smallest angle when both do; none when
+    // the projected loop crosses itself or degenerates.
+    auto orient = [&](Index a, Index b, Index c) {
+      return kernel::orient2d(coord(a, u0), coord(a, u1), coord(b, u0), coord(b, u1), coord(c, u0), coord(c, u1));
+    };
+    const kernel::Sign s012 = orient(v[0], v[1], v[2]), s023 = orient(v[0], v[2], v[3]);
+    const kernel::Sign s123 = orient(v[1], v[2], v[3]), s130 = orient(v[1], v[3], v[0]);
+    const bool d02 = s012 != kernel::Sign::Zero && s012 == s023;
+    const bool d13 = s123 != kernel::Sign::Zero && s123 == s130;
+    if (!d02 && !d13) return out;
+    auto quality = [&](Index a, Index b, Index c, Index d) {  // triangles (a, b, c), (a, c, d)
+      return std::min(min_angle(m.node(a), m.node(b), m.node(c)), min_angle(m.node(a), m.node(c), m.node(d)));
+    };
+    const bool use02 = d02 && (!d13 || quality(v[0], v[1], v[2], v[3]) >= quality(v[1], v[2], v[3], v[0]));
+    if (use02) {
+      out.push_back({v[0], v[1], v[2]});
+      out.push_back({v[0], v[2], v[3]});
+    } else {
+      out.push_back({v[1], v[2], v[3]});
+      out.push_back({v[1], v[3], v[0]});
+    }
     return out;
   }
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -758,21 +807,230 @@ void recover_boundaries(SkeletonMesh& m, Fracture& f, Scratch& s, const Insertio
   }
 }
 
-}  // namespace
-
-void insert_fracture(SkeletonMesh& m, Fracture& f, const InsertionOptions& options) {
-  Scratch s;
-  classify_nodes(m, f, s);
-  std::vector<Index> in_bounds;
-  split_alternating_quads(m, [&](Index n) { return above(s, n); });
-  find_cut_ribs(m, f, s, in_bounds);
-  if (in_bounds.empty()) {
-    f.warnings.push_back("fracture " + std::to_string(f.index) +
-                         " crosses no rib of the mesh and is left out (it lies inside coarse elements)");
-    return;
+// The triangles of polyhedron p's youngest shell, outward, quadrilaterals split by the
+// smallest-id diagonal (the volume mesh's rule).
+void outward_shell_triangles(const SkeletonMesh& m, Index p, std::vector<OrientedFace>& shell,
+                             std::vector<std::array<Index, 3>>& tris) {
+  shell.clear();
+  tris.clear();
+  m.youngest_shell(p, shell);
+  for (OrientedFace o : shell) {
+    const std::size_t before = tris.size();
+    face_triangles(m.face(face_of(o)), tris);
+    // Side 0 is where the normal points: there the face's own order is inward.
+    if (side_of(o) == 0)
+      for (std::size_t k = before; k < tris.size(); ++k) std::swap(tris[k][1], tris[k][2]);
   }
-  const std::vector<Index> cut = select_intersected_polyhedra(m, f, s, in_bounds);
-  f.cut_polyhedra = cut.size();
+}
+
+// Thesis 3.3.2, where to break polyhedron p down to tetrahedra from: a shell vertex, or a
+// new point inside (the centroid of its vertices, or of those on either side of the
+// fracture plane). The cones from it to the shell triangles not touching it must all be
+// positively oriented (exactly), so that they tile p, and none nearly flat; the fracture
+// must not cross a spoke within TolDist of an end that is not on it (those points get new
+// nodes without snapping, see retry_in_tetrahedra); a vertex on the fracture is not used
+// (its cones would cut the shell's faces out whole). The best smallest gamma wins.
+struct Apex {
+  bool found = false;
+  Index vertex = kNone;  // a shell vertex, or kNone for the new point
+  Point3 point;
+};
+
+// The smallest gamma a cone of a polyhedron broken down to tetrahedra may have.
+constexpr double kMinApexGamma = 1e-3;
+
+Apex tetrahedra_apex(const SkeletonMesh& m, const std::vector<std::array<Index, 3>>& tris,
+                     const std::vector<std::uint8_t>& on_surface, const Scratch& s,
+                     const kernel::PlaneClassifier& plane, double tol_dist) {
+  std::vector<Index> vertices;
+  for (const auto& t : tris) vertices.insert(vertices.end(), t.begin(), t.end());
+  std::sort(vertices.begin(), vertices.end());
+  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  Apex best;
+  if (vertices.size() <= 4) return best;  // a tetrahedron already
+  for (Index w : vertices)
+    if (!on_surface[w] && std::size_t(w) >= s.side.size()) return best;  // not classified (not expected)
+  double best_quality = kMinApexGamma;
+  // The quality of the cones from d (shell vertex v, or kNone), or -1 when they do not do.
+  auto quality = [&](const Point3& d, Index v, Side side) {
+    double worst = 2;
+    for (const auto& t : tris) {
+      if (t[0] == v || t[1] == v || t[2] == v) continue;
+      const Point3 &a = m.node(t[0]), &b = m.node(t[2]), &c = m.node(t[1]);
+      if (kernel::orient3d(a, b, c, d) != kernel::Sign::Positive) return -1.0;
+      worst = std::min(worst, kernel::tetrahedron_gamma_gmsh(a, b, c, d));
+    }
+    if (worst < best_quality) return -1.0;
+    const bool d_above = side == Side::Above;
+    for (Index w : vertices) {
+      if (w == v || on_surface[w] || (s.side[w] == Side::Above) == d_above) continue;
+      const auto q = kernel::query_rib_snap(plane, d, m.node(w), tol_dist);
+      if (q.source_distance_vs_tol != kernel::Comparison::Larger ||
+          q.target_distance_vs_tol != kernel::Comparison::Larger)
+        return -1.0;
+    }
+    return worst;
+  };
+  auto consider = [&](const Point3& d, Index v, Side side) {
+    const double q = quality(d, v, side);
+    if (q > best_quality) {
+      best_quality = q;
+      best.found = true;
+      best.vertex = v;
+      best.point = d;
+    }
+  };
+  for (Index v : vertices)
+    if (!on_surface[v]) consider(m.node(v), v, s.side[v]);
+  // Centroids: of all vertices, of those above, of those below (On counts as below).
+  for (int which = 0; which < 3; ++which) {
+    double x = 0, y = 0, z = 0;
+    int n = 0;
+    for (Index w : vertices) {
+      const bool w_above = !on_surface[w] && s.side[w] == Side::Above;
+      if ((which == 1 && !w_above) || (which == 2 && w_above)) continue;
+      x += m.node(w).x, y += m.node(w).y, z += m.node(w).z;
+      ++n;
+    }
+    if (n == 0) continue;
+    const Point3 c{x / n, y / n, z / n};
+    const Side side = plane.classify(c);
+    if (side != Side::On) consider(c, kNone, side);
+  }
+  return best;
+}
+
+// Thesis 3.3.2, "break the polyhedral volume down to tetrahedra": the cones from `apex` to
+// p's shell triangles become polyhedra of their own (p's quadrilaterals are refined into
+// their two triangles first, which their neighbours then share). Returns the tetrahedra.
+std::vector<Index> break_into_tetrahedra(SkeletonMesh& m, Index p, const Apex& where, int fracture) {
+  const Index coarse = m.polyhedron(p).coarse;
+  const Index apex = where.vertex != kNone ? where.vertex : m.add_node(where.point);
+  std::vector<OrientedFace> shell;
+  m.youngest_shell(p, shell);
+  for (OrientedFace o : shell) {
+    const Face& fc = m.face(face_of(o));
+    if (fc.corner_count() != 4) continue;
+    std::vector<std::array<Index, 3>> two;
+    face_triangles(fc, two);
+    FaceChild t[2];
+    for (int c = 0; c < 2; ++c) t[c].nodes = {two[c][0], two[c][1], two[c][2], kNone};
+    m.refine_face(face_of(o), t);
+  }
+  shell.clear();
+  m.youngest_shell(p, shell);
+  // Shell edges: their rib and whether a shell triangle around them touches the apex.
+  struct Edge {
+    Index a, b, rib;
+    bool at_apex;
+  };
+  std::vector<Edge> edges;
+  for (OrientedFace o : shell) {
+    const Face& fc = m.face(face_of(o));
+    const bool touches = fc.nodes[0] == apex || fc.nodes[1] == apex || fc.nodes[2] == apex;
+    for (int k = 0; k < 3; ++k) {
+      const Index a = fc.nodes[k], b = fc.nodes[(k + 1) % 3];
+      edges.push_back({std::min(a, b), std::max(a, b), fc.ribs[k], touches});
+    }
+  }
+  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+  // Merge the two uses of each edge.
+  std::vector<Edge> unique_edges;
+  for (const Edge& e : edges) {
+    if (!unique_edges.empty() && unique_edges.back().a == e.a && unique_edges.back().b == e.b)
+      unique_edges.back().at_apex |= e.at_apex;
+    else
+      unique_edges.push_back(e);
+  }
+  // Spokes: the rib from the apex to each shell node, existing (a shell edge) or new.
+  std::vector<std::pair<Index, Index>> spoke;  // (node, rib), sorted by node
+  for (const Edge& e : unique_edges)
+    if (e.a == apex || e.b == apex) spoke.push_back({e.a == apex ? e.b : e.a, e.rib});
+  std::sort(spoke.begin(), spoke.end());
+  auto find_spoke = [&](Index n) {
+    auto it = std::lower_bound(spoke.begin(), spoke.end(), std::make_pair(n, Index(kNone - 1)));
+    return it != spoke.end() && it->first == n ? it->second : kNone;
+  };
+  std::vector<Index> interior;
+  for (const Edge& e : unique_edges) {
+    if (e.a == apex || e.b == apex || e.at_apex) continue;
+    FaceChild c;
+    c.count = 3;
+    c.nodes = {apex, e.a, e.b, kNone};
+    const Index existing[3] = {find_spoke(e.a), e.rib, find_spoke(e.b)};
+    const Index nf = m.add_face(c, existing);
+    for (int k : {0, 2}) {
+      const Index n = k == 0 ? e.a : e.b;
+      if (existing[k] == kNone) {
+        spoke.insert(std::upper_bound(spoke.begin(), spoke.end(), std::make_pair(n, m.face(nf).ribs[k])),
+                     {n, m.face(nf).ribs[k]});
+      }
+    }
+    interior.push_back(nf);
+  }
+  std::vector<Index> tets;
+  for (Index nf : interior)
+    for (int side = 0; side < 2; ++side)
+      if (m.polyhedron_of(oriented(nf, side)) == kNone)
+        tets.push_back(m.assemble_polyhedron(oriented(nf, side), coarse, fracture));
+  return tets;
+}
+
+// The smallest internal dihedral angle (radians, rounded: a quality measure) that the
+// triangles `tris` of a sub-polygon make with the faces of polyhedron p's shell around the
+// sub-polygon's edges (thesis Figure 3.3.3). ribs[j] joins nodes[j] and nodes[j + 1].
+double smallest_cut_dihedral(const SkeletonMesh& m, Index p, const std::vector<Index>& nodes,
+                             const std::vector<Index>& ribs, const std::vector<std::array<Index, 3>>& tris) {
+  const int n = int(nodes.size());
+  double smallest = 10;
+  for (int j = 0; j < n; ++j) {
+    const Index a = nodes[j], b = nodes[(j + 1) % n];
+    Index apex = kNone;
+    for (const auto& t : tris)
+      for (int k = 0; k < 3 && apex == kNone; ++k)
+        if ((t[k] == a && t[(k + 1) % 3] == b) || (t[k] == b && t[(k + 1) % 3] == a)) apex = t[(k + 2) % 3];
+    if (apex == kNone) continue;
+    const Point3& A = m.node(a);
+    const Point3 e = kernel::sub_inexact(m.node(b), A);
+    const double ee = kernel::dot_inexact(e, e);
+    auto across = [&](const Point3& q) {  // the component of q - A orthogonal to the edge
+      const Point3 d = kernel::sub_inexact(q, A);
+      const double t = kernel::dot_inexact(d, e) / ee;
+      return Point3{d.x - t * e.x, d.y - t * e.y, d.z - t * e.z};
+    };
+    const Point3 u = across(m.node(apex));
+    const Card first = m.rib(ribs[j]).first_card;
+    Card c = first;
+    do {
+      const Face& g = m.face(face_of_card(c));
+      if (g.polyhedra[0] == p || g.polyhedra[1] == p) {
+        const Point3 w = across(m.card_point(c));
+        smallest = std::min(smallest, std::atan2(kernel::norm_inexact(kernel::cross_inexact(u, w)), kernel::dot_inexact(u, w)));
+      }
+      c = m.next_card(c);
+    } while (c != first);
+  }
+  return smallest;
+}
+
+// What the first meshing of the cut asks for: polyhedra to break down to tetrahedra and
+// mesh again (their cut left unmeshed), and the fracture's nodes on their shells.
+struct Retry {
+  std::vector<Index> polyhedra;
+  std::vector<Apex> apex;
+  std::vector<std::uint8_t> retried_for_angle;
+  std::vector<Index> surface_nodes;
+};
+
+// Thesis 3.2.3 to 3.3.3 over the polyhedra `cut` (their straddling shell ribs are marked in
+// s.rib_state, 2 for those to cut): intersection points with TolDist and TolAngle, the faces
+// refined, and one sub-polygon per polyhedron, incorporated or triangulated and checked for
+// its dihedral angles; then the polyhedra on both sides. Nodes flagged in `on_surface` are
+// on the fracture already: a straddling rib ending there is cut at that end. With `retry`,
+// a polyhedron whose cut fails the checks is left to the caller to break down; without it,
+// such a cut is meshed anyway when it can be, else left out with a warning.
+void mesh_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>& cut, const InsertionOptions& options,
+              const std::vector<std::uint8_t>& on_surface, Retry* retry) {
   // The cut faces of each polyhedron's shell (before refinement) and the ribs to split.
   s.face_in_cut_shell.assign(m.face_count(), 0);
   std::vector<std::vector<CutFace>> cut_faces(cut.size());
@@ -805,12 +1063,14 @@ void insert_fracture(SkeletonMesh& m, Fracture& f, const InsertionOptions& optio
     }
   }
   std::sort(ribs.begin(), ribs.end());
-  decide_intersection_points(m, f.polygon.plane(), s, ribs, options.tol_dist);
+  decide_intersection_points(m, f.polygon.plane(), s, ribs, options.tol_dist, &on_surface);
   const std::vector<Index> faces = intersected_faces(m, ribs);
   impose_tol_angle(m, f, s, faces, options.tol_angle);
   create_intersection_nodes(m, f, s, ribs);
   refine_intersected_faces(m, f, s, faces);
 
+  std::vector<std::uint8_t> apex_scratch;
+  std::vector<std::array<Index, 3>> shell_tris;
   // Algorithm 3.3.1, MeshFractureSurface: one sub-polygon per intersected polyhedron.
   for (std::size_t i = 0; i < cut.size(); ++i) {
     const Index P = cut[i];
@@ -823,7 +1083,9 @@ void insert_fracture(SkeletonMesh& m, Fracture& f, const InsertionOptions& optio
       std::vector<std::array<Index, 3>> tris;
     };
     std::vector<Piece> pieces;  // meshed only when every loop of P can be
-    bool failed = false;
+    std::vector<Index> incorporated;
+    std::string failure;  // why the cut of P cannot be meshed as it is
+    double smallest_angle = 10;
     for (std::size_t start = 0; start < cfs.size(); ++start) {
       if (used[start]) continue;
       // Algorithm 3.3.2, BuildSubPolygon: from face to face through the exit rib.
@@ -862,41 +1124,73 @@ void insert_fracture(SkeletonMesh& m, Fracture& f, const InsertionOptions& optio
       // loop_ribs[j] joins nodes[j-1] and nodes[j]: rotate so it joins nodes[j] and nodes[j+1].
       if (!loop_ribs.empty()) std::rotate(loop_ribs.begin(), loop_ribs.begin() + 1, loop_ribs.end());
       for (auto& [nodes, loop_ribs] : simple_loops(std::move(nodes), std::move(loop_ribs))) {
-      if (nodes.size() < 3) {
-        ++f.collapsed_sub_polygons;
-        continue;
-      }
-      ++f.sub_polygons;
-      const Index g = try_face_incorporation(m, nodes, loop_ribs);
-      if (g != kNone) {
-        std::vector<Index> leaves;
-        m.youngest_faces(g, leaves);
-        f.surface.insert(f.surface.end(), leaves.begin(), leaves.end());
-        f.incorporated_faces += leaves.size();
-        continue;
-      }
-      // In the fracture's coordinate plane; if snapping bent the loop too much for that,
-      // in the plane that best fits the loop (Newell's normal).
-      auto tris = triangulate_sub_polygon(m, f.polygon.projection_axis(), nodes);
-      if (tris.empty()) tris = triangulate_sub_polygon(m, newell_axis(m, nodes), nodes);
-      if (tris.empty() || overlaps_existing_face(m, nodes, loop_ribs, tris)) {
-        // Snapping laid this piece onto an existing face, or bent it past any projection:
-        // meshing it would fold the shell. The whole cut of P is left out then (a hole in
-        // the surface): a part of it alone would not separate P.
-        if (!failed)
-          f.warnings.push_back("fracture " + std::to_string(f.index) + ": its sub-polygon in coarse element " +
-                               std::to_string(coarse) +
-                               (tris.empty() ? " does not project to a simple polygon after snapping"
-                                             : " would overlap an existing face after snapping") +
-                               " and is left out (lower TolDist or TolAngle to keep it)");
-        failed = true;
-        continue;
-      }
-      pieces.push_back({std::move(nodes), std::move(loop_ribs), std::move(tris)});
+        if (nodes.size() < 3) {
+          ++f.collapsed_sub_polygons;
+          continue;
+        }
+        ++f.sub_polygons;
+        const Index g = try_face_incorporation(m, nodes, loop_ribs);
+        if (g != kNone) {
+          incorporated.push_back(g);
+          continue;
+        }
+        // In the fracture's coordinate plane; if snapping bent the loop too much for that,
+        // in the plane that best fits the loop (Newell's normal).
+        auto tris = triangulate_sub_polygon(m, f.polygon.projection_axis(), nodes);
+        if (tris.empty()) tris = triangulate_sub_polygon(m, newell_axis(m, nodes), nodes);
+        if (tris.empty() || overlaps_existing_face(m, nodes, loop_ribs, tris)) {
+          // Snapping laid this piece onto an existing face, or bent it past any projection:
+          // meshing it would fold the shell.
+          if (failure.empty())
+            failure = tris.empty() ? "does not project to a simple polygon after snapping"
+                                   : "would overlap an existing face after snapping";
+          continue;
+        }
+        if (options.min_dihedral > 0)
+          smallest_angle = std::min(smallest_angle, smallest_cut_dihedral(m, P, nodes, loop_ribs, tris));
+        pieces.push_back({std::move(nodes), std::move(loop_ribs), std::move(tris)});
       }
     }
-    if (failed) f.skipped_sub_polygons += pieces.size() + 1;
-    for (auto& piece : failed ? std::vector<Piece>{} : pieces) {
+    const bool sharp = failure.empty() && smallest_angle < options.min_dihedral;
+    if (retry && (sharp || !failure.empty())) {
+      // Thesis 3.3.2: revert (nothing of P's cut is added yet), break P down to
+      // tetrahedra and retry there, when it can be (tetrahedra_apex).
+      outward_shell_triangles(m, P, shell, shell_tris);
+      apex_scratch.assign(m.node_count(), 0);
+      for (const CutFace& cf : cfs)
+        for (Index r : {cf.rib_in, cf.rib_out}) apex_scratch[s.rib_point[r]] = 1;
+      // Only when no shell face has all its corners on the fracture: such a face would be
+      // cut out of a tetrahedron whole, as surface that the neighbour behind it, meshed
+      // without breaking down, does not have (a fold).
+      bool flat_face = false;
+      for (const auto& t : shell_tris) flat_face |= apex_scratch[t[0]] && apex_scratch[t[1]] && apex_scratch[t[2]];
+      const Apex apex =
+          flat_face ? Apex{} : tetrahedra_apex(m, shell_tris, apex_scratch, s, f.polygon.plane(), options.tol_dist);
+      if (apex.found) {
+        retry->polyhedra.push_back(P);
+        retry->apex.push_back(apex);
+        retry->retried_for_angle.push_back(sharp);
+        for (const CutFace& cf : cfs)
+          for (Index r : {cf.rib_in, cf.rib_out}) retry->surface_nodes.push_back(s.rib_point[r]);
+        continue;
+      }
+    }
+    if (!failure.empty()) {
+      // A part of the cut alone would not separate P: all of it is left out (a hole).
+      f.warnings.push_back("fracture " + std::to_string(f.index) + ": its sub-polygon in coarse element " +
+                           std::to_string(coarse) + " " + failure +
+                           " and is left out (lower TolDist or TolAngle to keep it)");
+      f.skipped_sub_polygons += pieces.size() + incorporated.size() + 1;
+      continue;
+    }
+    std::vector<Index> leaves;
+    for (Index g : incorporated) {
+      leaves.clear();
+      m.youngest_faces(g, leaves);
+      f.surface.insert(f.surface.end(), leaves.begin(), leaves.end());
+      f.incorporated_faces += leaves.size();
+    }
+    for (auto& piece : pieces) {
       const auto& nodes = piece.nodes;
       const auto& loop_ribs = piece.ribs;
       const auto& tris = piece.tris;
@@ -953,6 +1247,68 @@ void insert_fracture(SkeletonMesh& m, Fracture& f, const InsertionOptions& optio
         fracture_error(f, "after snapping, its surface does not separate a polyhedron in coarse element " +
                               std::to_string(coarse) + "; lower TolDist or TolAngle");
   }
+}
+
+// Thesis 3.3.2, the retry: each polyhedron is broken down to tetrahedra and the fracture's
+// cut is meshed again inside them, once (a cut that still fails is meshed as well as it can
+// be, or left out with a warning).
+void retry_in_tetrahedra(SkeletonMesh& m, Fracture& f, const Retry& retry, const InsertionOptions& options) {
+  std::vector<Index> tets;
+  for (std::size_t i = 0; i < retry.polyhedra.size(); ++i) {
+    const auto t = break_into_tetrahedra(m, retry.polyhedra[i], retry.apex[i], f.index);
+    tets.insert(tets.end(), t.begin(), t.end());
+    ++f.retried_polyhedra;
+    f.retried_for_angle += retry.retried_for_angle[i];
+  }
+  Scratch s;
+  classify_nodes(m, f, s);
+  std::vector<std::uint8_t> on_surface(m.node_count(), 0);
+  for (Index n : retry.surface_nodes) on_surface[n] = 1;
+  // The nodes already on the fracture count as on it (binary: below), whatever rounding
+  // did to them, so that the shells' ribs already cut are not cut again.
+  for (std::size_t n = 0; n < on_surface.size(); ++n)
+    if (on_surface[n]) s.side[n] = Side::On;
+  s.rib_state.assign(m.rib_count(), 0);
+  std::vector<OrientedFace> shell;
+  for (Index t : tets) {
+    shell.clear();
+    m.youngest_shell(t, shell);
+    for (OrientedFace o : shell) {
+      const Face& fc = m.face(face_of(o));
+      for (int k = 0; k < fc.corner_count(); ++k) {
+        const Rib& rb = m.rib(fc.ribs[k]);
+        if (above(s, rb.nodes[0]) != above(s, rb.nodes[1])) s.rib_state[fc.ribs[k]] = 2;
+      }
+    }
+  }
+  // No snapping here: every end of a new rib is a node of the polyhedron's shell, and a
+  // point snapped to one that is not on the fracture yet would take the surface through
+  // it inside the polyhedron but not in the neighbours that share it (a fold). The apex
+  // was chosen so that no spoke is cut within TolDist of such an end (tetrahedra_apex), so
+  // TolDist snaps nothing; TolAngle would snap along thin tetrahedra's faces, and is off.
+  InsertionOptions inner = options;
+  inner.tol_angle = 0;
+  mesh_cut(m, f, s, tets, inner, on_surface, nullptr);
+}
+
+}  // namespace
+
+void insert_fracture(SkeletonMesh& m, Fracture& f, const InsertionOptions& options) {
+  Scratch s;
+  classify_nodes(m, f, s);
+  std::vector<Index> in_bounds;
+  split_alternating_quads(m, [&](Index n) { return above(s, n); });
+  find_cut_ribs(m, f, s, in_bounds);
+  // A fracture that crosses no rib (thesis chapter 5): the polyhedra it lies in, whole.
+  const std::vector<Index> cut =
+      in_bounds.empty() ? small_fracture_polyhedra(m, f, s.rib_state,
+                                                   [&](const Face& fc) { return polygon_edge_crosses_face(m, f.polygon, fc); })
+                        : select_intersected_polyhedra(m, f, s, in_bounds);
+  if (cut.empty() && f.no_rib_crossing) return;  // left out, with a warning
+  f.cut_polyhedra = cut.size();
+  Retry retry;
+  mesh_cut(m, f, s, cut, options, {}, options.min_dihedral >= 0 ? &retry : nullptr);
+  if (!retry.polyhedra.empty()) retry_in_tetrahedra(m, f, retry, options);
   if (f.limit == io::FractureLimit::Recovered) recover_boundaries(m, f, s, options);
 }
 

@@ -7,6 +7,7 @@
 #include "dfnkit/kernel/check.h"
 #include "dfnkit/kernel/error.h"
 #include "dfnkit/kernel/rolodex.h"
+#include "dfnkit/mesher/tetrahedral_split.h"
 
 namespace dfn::mesher {
 namespace {
@@ -737,6 +738,15 @@ bool SkeletonMesh::is_valid(std::string* why) const {
       for (int s = 0; s < 2; ++s) owned_sides += fc.polyhedra[s] >= 0;
   if (shell_sides != owned_sides) return fail("polyhedron shells and face sides disagree");
   return true;
+}
+
+void face_triangles(const Face& f, std::vector<std::array<Index, 3>>& out) {
+  if (f.corner_count() == 3) {
+    out.push_back({f.nodes[0], f.nodes[1], f.nodes[2]});
+    return;
+  }
+  const std::array<std::int64_t, 4> ids{f.nodes[0], f.nodes[1], f.nodes[2], f.nodes[3]};
+  for (const auto& t : quad_triangles(quad_diagonal(ids))) out.push_back({f.nodes[t[0]], f.nodes[t[1]], f.nodes[t[2]]});
 }
 
 }  // namespace dfn::mesher

@@ -36,18 +36,6 @@ EdgeKey edge_key(Index a, Index b) {
   return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
 }
 
-// The triangles of a youngest face, quadrilaterals split by the smallest-id diagonal rule
-// (the same rule tetrahedral_split uses, so both sides of a face agree), in the face's
-// orientation.
-void face_triangles(const Face& f, std::vector<Tri>& out) {
-  if (f.corner_count() == 3) {
-    out.push_back({f.nodes[0], f.nodes[1], f.nodes[2]});
-    return;
-  }
-  const std::array<std::int64_t, 4> ids{f.nodes[0], f.nodes[1], f.nodes[2], f.nodes[3]};
-  for (const auto& t : quad_triangles(quad_diagonal(ids))) out.push_back({f.nodes[t[0]], f.nodes[t[1]], f.nodes[t[2]]});
-}
-
 const char* limit_name(io::FractureLimit l) {
   switch (l) {
     case io::FractureLimit::Recovered: return "recovered";
@@ -74,44 +62,92 @@ bool untouched(const SkeletonMesh& sk, Index p) {
   return true;
 }
 
-// A closed, outward-oriented shell tiled by the cones from one point to its triangles: valid
-// exactly when every cone tetrahedron is positively oriented (the winding number of every
-// interior point is one and all pieces count positively). Tries every shell vertex (cones
-// to the triangles not touching it), keeping the best smallest gamma; returns false when the
-// shell is not star-shaped from any of its vertices.
-bool vertex_star(const std::vector<kernel::Point3>& pts, const std::vector<std::array<std::int32_t, 3>>& tris,
-                 std::vector<std::array<std::int32_t, 4>>& out) {
-  double best = -1;
+// Cone tilings. A closed, outward-oriented shell is tiled by the cones from one point a to
+// its triangles exactly when every cone tetrahedron is positively oriented (the winding
+// number of every interior point is one and all pieces count positively); a shell vertex
+// as apex skips the triangles touching it. Validity alone is not enough: a shell face on a
+// fracture plane holds many nodes that are on the plane only up to rounding, so a vertex
+// of that face sees the face's other triangles with a positive volume of ~1e-16, a valid
+// sliver. The apexes are therefore ranked by the worst gamma of their cones.
+using ShellTri = std::array<std::int32_t, 3>;
+
+// A cone tiling is good enough when its worst gamma reaches kConeGamma, or kConeRatio times
+// the worst quality (Gmsh alpha) of the shell's triangles: a tetrahedron on a thin triangle
+// is thin whatever its fourth corner, so no tiling that keeps the shell does much better
+// than that (measured: TetGen's is about 1.0-1.2 times it). Below both, TetGen is tried.
+constexpr double kConeGamma = 0.05;
+constexpr double kConeRatio = 0.3;
+
+// kernel::tetrahedron_gamma_gmsh without its power-of-two scaling of the edges, which
+// guards against overflow and underflow and takes most of its time: the same formula, for
+// ranking cones. Edges far from unit scale go to the kernel's function.
+double cone_gamma(const kernel::Point3& a, const kernel::Point3& b, const kernel::Point3& c, const kernel::Point3& d) {
+  const kernel::Point3 e[6] = {kernel::sub_inexact(b, a), kernel::sub_inexact(c, a), kernel::sub_inexact(d, a),
+                               kernel::sub_inexact(c, b), kernel::sub_inexact(d, b), kernel::sub_inexact(d, c)};
+  double l2 = 0;
+  for (const auto& v : e) l2 = std::max(l2, kernel::dot_inexact(v, v));
+  if (!(l2 > 1e-150 && l2 < 1e150)) return kernel::tetrahedron_gamma_gmsh(a, b, c, d);
+  const double v6 = std::fabs(kernel::dot_inexact(e[0], kernel::cross_inexact(e[1], e[2])));
+  const double faces2 = kernel::norm_inexact(kernel::cross_inexact(e[0], e[1])) +
+                        kernel::norm_inexact(kernel::cross_inexact(e[0], e[2])) +
+                        kernel::norm_inexact(kernel::cross_inexact(e[1], e[2])) +
+                        kernel::norm_inexact(kernel::cross_inexact(e[3], e[4]));
+  if (!(v6 > 0 && faces2 > 0)) return 0;
+  return std::min(1.0, 2 * std::sqrt(6.0) * v6 / (faces2 * std::sqrt(l2)));
+}
+
+// The worst Gmsh gamma of the cones from a to the triangles not touching vertex `skip`
+// (-1: none skipped), or -1 when a cone is not positively oriented (exactly). Orientations
+// first (cheap, and most rejected apexes fail there), then gammas, stopping as soon as one
+// is at most `floor`, which is returned: the caller only wants apexes better than floor
+// (pass -1 to evaluate fully).
+double cone_quality(const std::vector<kernel::Point3>& pts, const std::vector<ShellTri>& tris,
+                    const kernel::Point3& a, int skip, double floor) {
+  for (const auto& t : tris) {
+    if (t[0] == skip || t[1] == skip || t[2] == skip) continue;
+    // Outward triangle: the apex is on its inner side, so (t0, t2, t1, a) is positive.
+    if (kernel::orient3d(pts[t[0]], pts[t[2]], pts[t[1]], a) != kernel::Sign::Positive) return -1;
+  }
+  double worst = 1;
+  for (const auto& t : tris) {
+    if (t[0] == skip || t[1] == skip || t[2] == skip) continue;
+    const double g = cone_gamma(pts[t[0]], pts[t[2]], pts[t[1]], a);
+    if (g <= floor) return g;
+    worst = std::min(worst, g);
+  }
+  return worst;
+}
+
+// The worst Gmsh alpha of the shell's triangles.
+double worst_triangle_alpha(const std::vector<kernel::Point3>& pts, const std::vector<ShellTri>& tris) {
+  double worst = 1;
+  for (const auto& t : tris) worst = std::min(worst, kernel::triangle_alpha_gmsh(pts[t[0]], pts[t[1]], pts[t[2]]));
+  return worst;
+}
+
+// The shell vertex whose cone tiling has the best worst gamma, that gamma in `quality`;
+// -1 (quality -1) when the shell is not star-shaped from any of its vertices.
+int vertex_star(const std::vector<kernel::Point3>& pts, const std::vector<ShellTri>& tris, double& quality) {
+  quality = -1;
   int best_v = -1;
   for (int v = 0; v < int(pts.size()); ++v) {
-    double worst = 2;
-    bool ok = true;
-    for (const auto& t : tris) {
-      if (t[0] == v || t[1] == v || t[2] == v) continue;
-      // Outward triangle: the apex is on its inner side, so (t0, t2, t1, v) is positive.
-      if (kernel::orient3d(pts[t[0]], pts[t[2]], pts[t[1]], pts[v]) != kernel::Sign::Positive) {
-        ok = false;
-        break;
-      }
-      worst = std::min(worst, kernel::tetrahedron_gamma_gmsh(pts[t[0]], pts[t[2]], pts[t[1]], pts[v]));
-    }
-    if (ok && worst > best) {
-      best = worst;
+    const double q = cone_quality(pts, tris, pts[v], v, quality);
+    if (q > quality) {
+      quality = q;
       best_v = v;
     }
   }
-  if (best_v < 0) return false;
-  out.clear();
-  for (const auto& t : tris)
-    if (t[0] != best_v && t[1] != best_v && t[2] != best_v) out.push_back({t[0], t[2], t[1], best_v});
-  return true;
+  return best_v;
 }
 
-// The cones from a new point c (the vertices' centroid, rounded) to every shell triangle:
-// valid for a convex polyhedron whose faces hold collinear corners (where no vertex sees
-// every face strictly), and for any shell star-shaped from c. Checked exactly.
-bool centre_star(const std::vector<kernel::Point3>& pts, const std::vector<std::array<std::int32_t, 3>>& tris,
-                 kernel::Point3& centre, std::vector<std::array<std::int32_t, 4>>& out) {
+// The best of two interior apexes, rounded: the centroid of the vertices, then (when that
+// one's worst gamma is below kConeGamma) the centroid of the volume. Cones from an
+// interior point tile a convex polyhedron whose faces hold collinear corners (where no
+// vertex sees every face strictly), and any shell star-shaped from it; they reach every
+// triangle, including those a vertex apex would see edge-on. Returns whether one beats
+// `floor` (its gamma in `quality`, the point in `centre`).
+bool centre_star(const std::vector<kernel::Point3>& pts, const std::vector<ShellTri>& tris, double floor,
+                 kernel::Point3& centre, double& quality) {
   double x = 0, y = 0, z = 0;
   for (const auto& p : pts) {
     x += p.x;
@@ -119,14 +155,33 @@ bool centre_star(const std::vector<kernel::Point3>& pts, const std::vector<std::
     z += p.z;
   }
   const double n = double(pts.size());
-  centre = {x / n, y / n, z / n};
-  const std::int32_t c = std::int32_t(pts.size());
-  out.clear();
-  for (const auto& t : tris) {
-    if (kernel::orient3d(pts[t[0]], pts[t[2]], pts[t[1]], centre) != kernel::Sign::Positive) return false;
-    out.push_back({t[0], t[2], t[1], c});
+  const kernel::Point3 c0{x / n, y / n, z / n};
+  quality = floor;
+  bool found = false;
+  if (const double q = cone_quality(pts, tris, c0, -1, quality); q > quality) {
+    quality = q;
+    centre = c0;
+    found = true;
   }
-  return true;
+  if (quality >= kConeGamma) return found;
+  // Volume centroid: the signed cones from c0 (any closed shell), relative to c0.
+  double vol = 0, vx = 0, vy = 0, vz = 0;
+  for (const auto& t : tris) {
+    const kernel::Point3 &a = pts[t[0]], &b = pts[t[2]], &c = pts[t[1]];
+    const double v = kernel::tetrahedron_volume_inexact(a, b, c, c0);
+    vol += v;
+    vx += v * (a.x + b.x + c.x - 3 * c0.x);
+    vy += v * (a.y + b.y + c.y - 3 * c0.y);
+    vz += v * (a.z + b.z + c.z - 3 * c0.z);
+  }
+  if (!(vol > 0)) return found;
+  const kernel::Point3 c1{c0.x + vx / (4 * vol), c0.y + vy / (4 * vol), c0.z + vz / (4 * vol)};
+  if (const double q = cone_quality(pts, tris, c1, -1, quality); q > quality) {
+    quality = q;
+    centre = c1;
+    found = true;
+  }
+  return found;
 }
 
 struct SurfaceEdges {
@@ -159,6 +214,7 @@ TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureLi
   InsertionOptions insertion;
   insertion.tol_dist = options.tol_dist;
   insertion.tol_angle = options.tol_angle;
+  insertion.min_dihedral = options.min_dihedral;
   std::size_t count = 0;
   for (const io::FractureSpec& spec : list.fractures) {
     const auto tf = Clock::now();
@@ -175,6 +231,7 @@ TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureLi
     fs.seconds = seconds_since(tf);
     fs.straddling_ribs = f.straddling_ribs;
     fs.in_bounds_ribs = f.in_bounds_ribs;
+    fs.no_rib_crossing = f.no_rib_crossing;
     fs.cut_polyhedra = f.cut_polyhedra;
     fs.split_ribs = f.split_ribs;
     fs.snapped_points = f.snapped_points;
@@ -184,6 +241,8 @@ TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureLi
     fs.collapsed_sub_polygons = f.collapsed_sub_polygons;
     fs.incorporated_faces = f.incorporated_faces;
     fs.new_triangles = f.new_triangles;
+    fs.retried_polyhedra = f.retried_polyhedra;
+    fs.retried_for_angle = f.retried_for_angle;
     st.fractures.push_back(fs);
     ++count;
     progress("fracture " + std::to_string(count) + "/" + std::to_string(list.fractures.size()) + " (index " +
@@ -376,7 +435,6 @@ TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureLi
     std::vector<OrientedFace> shell;
     std::vector<Tri> tris;
     std::unordered_map<Index, std::int32_t> local;
-    std::vector<std::array<std::int32_t, 4>> star;
     tetgen::TetrahedralizeOptions topt;
     topt.quality = options.quality;
     for (Index p = 0; p < Index(sk.polyhedron_count()); ++p) {
@@ -428,38 +486,63 @@ TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureLi
       }
       std::vector<Index> global(ts.points.size());
       for (const auto& [g, l] : local) global[l] = g;
-      // Star-shaped from a vertex (every convex polyhedron): cones, no new point. Otherwise
-      // TetGen, which keeps the shell and adds interior points only.
-      if (!options.quality && vertex_star(ts.points, ts.triangles, star)) {
-        for (const auto& t : star) {
-          tets.push_back({global[t[0]], global[t[1]], global[t[2]], global[t[3]]});
-          tet_coarse.push_back(ph.coarse);
-        }
-        ++st.star_polyhedra;
-        continue;
-      }
+      // Cone tilings first (no new point, or one interior point): the best vertex apex,
+      // else the best interior apex, ranked by their worst gamma (see cone_quality). A
+      // tiling below kConeGamma and below kConeRatio times the shell's worst triangle
+      // quality (which bounds every tiling's) is compared with TetGen's mesh of the shell
+      // (interior points only), and the better worst gamma wins; a shell that no cone
+      // tiles goes to TetGen alone.
+      double vertex_q = -1, centre_q = -1, cone_q = -1;  // -1: no such tiling
+      int apex = -1;
       kernel::Point3 centre;
-      if (!options.quality && centre_star(ts.points, ts.triangles, centre, star)) {
-        const Index c = Index(out.nodes.size());
-        out.nodes.push_back(centre);
-        global.push_back(c);
-        for (const auto& t : star) {
-          tets.push_back({global[t[0]], global[t[1]], global[t[2]], global[t[3]]});
-          tet_coarse.push_back(ph.coarse);
-        }
-        ++st.centre_star_polyhedra;
-        continue;
+      bool use_centre = false;
+      bool use_tetgen = true;
+      if (!options.quality) {
+        apex = vertex_star(ts.points, ts.triangles, vertex_q);
+        if (vertex_q < kConeGamma) use_centre = centre_star(ts.points, ts.triangles, vertex_q, centre, centre_q);
+        cone_q = std::max(vertex_q, centre_q);
+        use_tetgen = cone_q < 0 ||
+                     (cone_q < kConeGamma && cone_q < kConeRatio * worst_triangle_alpha(ts.points, ts.triangles));
       }
       tetgen::TetMesh tm;
-      try {
-        tm = tetgen::tetrahedralize_shell(ts, topt);
-      } catch (const kernel::Error& e) {
-        // Name the fracture that made this polyhedron: its snapping is what folded the shell.
-        throw kernel::InputError("volume mesh of a polyhedron in coarse element " + std::to_string(ph.coarse) +
-                                 (ph.fracture >= 0 ? ", made by fracture " + std::to_string(ph.fracture) +
-                                                         " (snapping folded its shell; lower TolDist or TolAngle),"
-                                                   : std::string(",")) +
-                                 " failed: " + e.what());
+      if (use_tetgen) {
+        try {
+          tm = tetgen::tetrahedralize_shell(ts, topt);
+        } catch (const kernel::Error& e) {
+          if (cone_q >= 0) {
+            use_tetgen = false;
+          } else {
+            // Name the fracture that made this polyhedron: its snapping is what folded the shell.
+            throw kernel::InputError("volume mesh of a polyhedron in coarse element " + std::to_string(ph.coarse) +
+                                     (ph.fracture >= 0 ? ", made by fracture " + std::to_string(ph.fracture) +
+                                                             " (snapping folded its shell; lower TolDist or TolAngle),"
+                                                       : std::string(",")) +
+                                     " failed: " + e.what());
+          }
+        }
+        if (use_tetgen && cone_q >= 0) {
+          double tetgen_q = 1;
+          for (const auto& t : tm.tets)
+            tetgen_q = std::min(tetgen_q, kernel::tetrahedron_gamma_gmsh(tm.points[t[0]], tm.points[t[1]],
+                                                                         tm.points[t[2]], tm.points[t[3]]));
+          use_tetgen = tetgen_q > cone_q;
+        }
+      }
+      if (!use_tetgen) {
+        Index c = -1;
+        if (use_centre) {
+          c = Index(out.nodes.size());
+          out.nodes.push_back(centre);
+          ++st.centre_star_polyhedra;
+        } else {
+          ++st.star_polyhedra;
+        }
+        for (const auto& t : ts.triangles) {
+          if (!use_centre && (t[0] == apex || t[1] == apex || t[2] == apex)) continue;
+          tets.push_back({global[t[0]], global[t[2]], global[t[1]], use_centre ? c : global[apex]});
+          tet_coarse.push_back(ph.coarse);
+        }
+        continue;
       }
       ++st.tetgen_polyhedra;
       std::vector<std::int64_t> map(tm.points.size());
@@ -665,10 +748,12 @@ std::string stats_to_json(const TwoScaleStats& s) {
     const auto& f = s.fractures[i];
     o << (i ? ",\n    " : "\n    ") << "{\"index\": " << f.index << ", \"limit\": \"" << f.limit << "\", \"seconds\": "
       << f.seconds << ", \"straddling_ribs\": " << f.straddling_ribs << ", \"in_bounds_ribs\": " << f.in_bounds_ribs
+      << ", \"no_rib_crossing\": " << (f.no_rib_crossing ? "true" : "false")
       << ", \"cut_polyhedra\": " << f.cut_polyhedra << ", \"split_ribs\": " << f.split_ribs
       << ", \"snapped_points\": " << f.snapped_points << ", \"angle_snaps\": " << f.angle_snaps << ", \"refined_faces\": " << f.refined_faces
       << ", \"sub_polygons\": " << f.sub_polygons << ", \"collapsed_sub_polygons\": " << f.collapsed_sub_polygons
       << ", \"incorporated_faces\": " << f.incorporated_faces << ", \"new_triangles\": " << f.new_triangles
+      << ", \"retried_polyhedra\": " << f.retried_polyhedra << ", \"retried_for_angle\": " << f.retried_for_angle
       << ", \"surface_triangles\": " << f.surface_triangles << ", \"boundary_edges\": " << f.boundary_edges << "}";
   }
   o << (s.fractures.empty() ? "" : "\n  ") << "],\n  \"intersections\": [";

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <charconv>
+#include <csetjmp>
+#include <csignal>
 #include <cmath>
 #include <mutex>
 #include <new>
@@ -283,6 +285,42 @@ void release_after_failure(tetgenmesh* m) {
   delete m;
 }
 
+// TetGen 1.5 (as Debian builds it) asserts on some degenerate inputs, e.g. in insphere_s()
+// and finddirection(), and a failed assert calls abort(). While a run is in progress (under
+// the mutex), SIGABRT jumps back to the run instead, which then fails with a TetgenError:
+// a clear error instead of a dead process. abort() releases its lock before it raises the
+// signal, so later aborts still work. The abandoned mesh cannot be freed safely; it is
+// parked in `abandoned()` (reachable, so leak checkers do not report it).
+thread_local sigjmp_buf* abort_target = nullptr;
+extern "C" void jump_out_of_tetgen(int) {
+  if (abort_target) siglongjmp(*abort_target, 1);
+}
+std::vector<tetgenmesh*>& abandoned() {
+  static std::vector<tetgenmesh*> meshes;
+  return meshes;
+}
+
+// SIGABRT goes to jump_out_of_tetgen while it exists.
+class AbortTrap {
+ public:
+  explicit AbortTrap(sigjmp_buf* target) {
+    struct sigaction sa {};
+    sa.sa_handler = jump_out_of_tetgen;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGABRT, &sa, &previous_);
+    abort_target = target;
+  }
+  ~AbortTrap() {
+    abort_target = nullptr;
+    sigaction(SIGABRT, &previous_, nullptr);
+  }
+  AbortTrap(const AbortTrap&) = delete;
+  AbortTrap& operator=(const AbortTrap&) = delete;
+
+ private:
+  struct sigaction previous_ {};
+};
+
 struct TetgenOutput {
   std::vector<Point3> points;
   std::vector<Tet> tets;
@@ -341,8 +379,16 @@ TetgenOutput run_tetgen(const Shell& shell, const std::string& switches) {
     b.tetrahedraperblock = int(std::clamp<std::size_t>(8 * n + 32, 128, 8188));
     b.shellfaceperblock = int(std::clamp<std::size_t>(2 * nt + 16, 64, 4092));
     auto* mesh = new tetgenmesh();
+    abandoned().reserve(abandoned().size() + 1);  // no allocation after an abort
+    sigjmp_buf target;
     try {
-      run_tetgen_steps(*mesh, b, &in.io, &out);
+      const AbortTrap trap(&target);
+      if (sigsetjmp(target, 1) == 0) {
+        run_tetgen_steps(*mesh, b, &in.io, &out);
+      } else {
+        abandoned().push_back(mesh);
+        mesh = nullptr;
+      }
     } catch (int code) {
       release_after_failure(mesh);
       tetgen_fail(code, "TetGen failed with code " + std::to_string(code) + ": " +
@@ -353,6 +399,10 @@ TetgenOutput run_tetgen(const Shell& shell, const std::string& switches) {
       release_after_failure(mesh);
       tetgen_fail(1, "TetGen failed: out of memory");
     }
+    if (!mesh)
+      tetgen_fail(11, "TetGen stopped on an internal assertion (printed above; a degenerate or "
+                      "self-intersecting shell of " + std::to_string(n) + " points, " +
+                      std::to_string(nt) + " triangles; switches \"" + switches + "\")");
     delete mesh;
   }
 

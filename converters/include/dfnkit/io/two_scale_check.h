@@ -68,8 +68,9 @@ struct TwoScaleCheckOptions {
   double tol_dist = kDefaultCheckTolDist;
   /// TolAngle (radians) the mesh was made with. A TolAngle snap moves a point along its rib,
   /// so a vertex farther than tol_dist from the plane is still accepted (and counted as a
-  /// note) when within tol_dist + 2 tan(tol_angle) x the longest surface edge at it (a loose
-  /// bound: such a snap moves a point by about tan(tol_angle) x the size of the face).
+  /// note) when within tol_dist + 2 tan(tol_angle) x the longest surface or tetrahedron edge
+  /// at it (the mesher moves a point by at most tan(tol_angle) x the length of its rib, and
+  /// the rib, or its first piece, is such an edge).
   double tol_angle = 1e-4;
   /// The naming scheme of the groups.
   GroupNames names = GroupNames::Dfnkit;

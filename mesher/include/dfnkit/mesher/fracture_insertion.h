@@ -27,6 +27,12 @@ struct InsertionOptions {
   /// Radians: an intersection point that would make an angle of a refined face's child
   /// smaller than this snaps to the nearer end of its rib (thesis 3.2.6). 0 turns it off.
   double tol_angle = 1e-4;
+  /// Radians: the smallest internal dihedral angle a meshed sub-polygon may make with the
+  /// shell of its polyhedron, around the sub-polygon's edges (thesis 3.3.2). A polyhedron
+  /// whose cut would go below it (or whose cut cannot be meshed at all) is broken down into
+  /// tetrahedra and its cut meshed again inside them. 0 only retries cuts that cannot be
+  /// meshed; negative never retries (the cut is then meshed as it is, or left out).
+  double min_dihedral = 0.0;
 };
 
 /// A fracture and what its insertion did.
@@ -42,6 +48,9 @@ struct Fracture {
   // What the insertion found, for stats and reports.
   std::size_t straddling_ribs = 0;   ///< youngest ribs with ends on both sides of the plane
   std::size_t in_bounds_ribs = 0;    ///< of those, ribs that cross the polygon itself
+  /// No straddling rib crosses the polygon (thesis chapter 5's first limitation): the
+  /// polyhedra it goes through were found by small_fracture_polyhedra (small_fracture.h).
+  bool no_rib_crossing = false;
   std::size_t cut_polyhedra = 0;     ///< polyhedra the surface goes through
   std::size_t split_ribs = 0;        ///< ribs that got a new node
   std::size_t snapped_points = 0;    ///< intersection points that snapped to a rib end
@@ -52,6 +61,11 @@ struct Fracture {
   std::size_t skipped_sub_polygons = 0;    ///< left out: they would overlap an existing face
   std::size_t incorporated_faces = 0;      ///< existing faces taken into the surface
   std::size_t new_triangles = 0;
+  /// Polyhedra broken down into tetrahedra to mesh their cut again (thesis 3.3.2), and
+  /// how many of those retries were for a small dihedral angle (the others could not be
+  /// meshed).
+  std::size_t retried_polyhedra = 0;
+  std::size_t retried_for_angle = 0;
   std::vector<std::string> warnings;
 
   explicit Fracture(kernel::FracturePolygon p) : polygon(std::move(p)) {}
@@ -60,8 +74,14 @@ struct Fracture {
 /// Inserts `fracture` into `mesh` (thesis Algorithm 3.7.1, the body of its loop) with its
 /// limit: truncated, extended, or recovered (extended, then cut back along planes through
 /// the polygon's edges orthogonal to it, thesis 3.4). A fracture that crosses no rib of the
-/// mesh is left out with a warning (thesis chapter 5); so is a piece of surface that
-/// snapping would lay onto an existing face.
+/// mesh (small, inside one polyhedron or a few neighbours; thesis chapter 5) goes through
+/// the polyhedra its edges enter or that contain it (small_fracture.h): extended, their
+/// whole cross-sections; recovered, those cut back to the polygon; truncated, it is left
+/// out with a warning, as is one outside the mesh. A polyhedron whose cut cannot be meshed
+/// (snapping laid a piece onto an existing face, or bent it past any projection), or whose
+/// cut is sharper than options.min_dihedral, is broken down to tetrahedra and the fracture
+/// inserted again there (thesis 3.3.2); when it cannot be broken down, a failed cut is left
+/// out with a warning (a hole) and a sharp one is kept.
 void insert_fracture(SkeletonMesh& mesh, Fracture& fracture, const InsertionOptions& options);
 
 /// The children a face is refined into: the generic form of the split patterns of thesis

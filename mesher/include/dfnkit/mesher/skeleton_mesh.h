@@ -234,4 +234,9 @@ class SkeletonMesh {
   std::size_t coarse_ribs_ = 0, coarse_faces_ = 0, unmatched_surface_cells_ = 0;
 };
 
+/// The triangles of face f in its orientation: itself, or a quadrilateral's two triangles
+/// split by the smallest-id diagonal rule (tetrahedral_split's quad_diagonal), which the
+/// volume mesh applies on both sides of every face.
+void face_triangles(const Face& f, std::vector<std::array<Index, 3>>& out);
+
 }  // namespace dfn::mesher

@@ -22,6 +22,9 @@ namespace dfn::mesher {
 /// Group names written: dfnkit's (DESIGN.md) or the original tool's, for its consumers.
 enum class OutputNames { Dfnkit, Dfnmesh };
 
+/// Default of TwoScaleOptions::min_dihedral, radians.
+inline constexpr double kDefaultMinDihedral = 0.0;
+
 struct TwoScaleOptions {
   /// TolDist (thesis 3.2.6): length below which an intersection point snaps to a rib end.
   /// Also the distance under which two fractures count as touching (intersections).
@@ -29,6 +32,10 @@ struct TwoScaleOptions {
   /// TolAngle (radians): intersection points that would make a refined face's child have an
   /// angle below it snap to a rib end (thesis 3.2.6).
   double tol_angle = 1e-4;
+  /// Radians: smallest internal dihedral angle a sub-polygon may make with its
+  /// polyhedron's shell before the polyhedron is broken down to tetrahedra and its cut
+  /// meshed again (thesis 3.3.2; InsertionOptions::min_dihedral).
+  double min_dihedral = kDefaultMinDihedral;
   OutputNames names = OutputNames::Dfnkit;
   /// Quality refinement inside polyhedra (TetGen -q with interior points only).
   bool quality = false;
@@ -43,7 +50,9 @@ struct FractureStats {
   double seconds = 0;
   std::size_t straddling_ribs = 0, in_bounds_ribs = 0, cut_polyhedra = 0, split_ribs = 0,
               snapped_points = 0, angle_snaps = 0, refined_faces = 0, sub_polygons = 0, collapsed_sub_polygons = 0,
-              incorporated_faces = 0, new_triangles = 0, surface_triangles = 0, boundary_edges = 0;
+              incorporated_faces = 0, new_triangles = 0, surface_triangles = 0, boundary_edges = 0,
+              retried_polyhedra = 0, retried_for_angle = 0;
+  bool no_rib_crossing = false;  ///< crossed no rib: meshed in the polyhedra it lies in (small_fracture.h)
 };
 
 /// A pair of fractures and how their contact was decided (exactly, then within TolDist).

@@ -1,0 +1,256 @@
+// Fractures that cross no rib of the mesh (thesis chapter 5, first limitation): exact point
+// location in polyhedra and the polyhedra such a fracture's surface goes through.
+#include "dfnkit/mesher/small_fracture.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "dfnkit/kernel/error.h"
+#include "dfnkit/kernel/orient.h"
+#include "dfnkit/mesher/tetrahedral_split.h"
+
+namespace dfn::mesher {
+namespace {
+
+using kernel::Point3;
+using kernel::Sign;
+using kernel::orient2d;
+using kernel::orient3d;
+
+// A shell triangle, oriented so that its right-hand normal points out of the polyhedron.
+struct Tri {
+  Index a, b, c;
+};
+
+// The youngest shell of p as outward triangles (quadrilaterals by the smallest-id diagonal);
+// `planar` tells whether every quadrilateral is exactly planar.
+void shell_triangles(const SkeletonMesh& m, Index p, std::vector<Tri>& out, bool& planar) {
+  std::vector<OrientedFace> shell;
+  m.youngest_shell(p, shell);
+  out.clear();
+  planar = true;
+  for (OrientedFace o : shell) {
+    const Face& fc = m.face(face_of(o));
+    // Side 0: the polyhedron is where the face's normal points, so the outward order is reversed.
+    auto add = [&](Index a, Index b, Index c) {
+      if (side_of(o) == 0) out.push_back({a, c, b});
+      else out.push_back({a, b, c});
+    };
+    if (fc.corner_count() == 3) {
+      add(fc.nodes[0], fc.nodes[1], fc.nodes[2]);
+      continue;
+    }
+    const std::array<std::int64_t, 4> ids{fc.nodes[0], fc.nodes[1], fc.nodes[2], fc.nodes[3]};
+    for (const auto& t : quad_triangles(quad_diagonal(ids))) add(fc.nodes[t[0]], fc.nodes[t[1]], fc.nodes[t[2]]);
+    if (orient3d(m.node(fc.nodes[0]), m.node(fc.nodes[1]), m.node(fc.nodes[2]), m.node(fc.nodes[3])) != Sign::Zero)
+      planar = false;
+  }
+}
+
+// Exactly: does q, coplanar with the non-degenerate triangle (a, b, c), lie in it (closed)?
+bool coplanar_in_triangle(const Point3& a, const Point3& b, const Point3& c, const Point3& q) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    const Sign t = orient2d(a[u], a[v], b[u], b[v], c[u], c[v]);
+    if (t == Sign::Zero) continue;  // the triangle projects to a segment along this axis
+    const Sign s1 = orient2d(a[u], a[v], b[u], b[v], q[u], q[v]);
+    const Sign s2 = orient2d(b[u], b[v], c[u], c[v], q[u], q[v]);
+    const Sign s3 = orient2d(c[u], c[v], a[u], a[v], q[u], q[v]);
+    const Sign bad = kernel::opposite(t);
+    return s1 != bad && s2 != bad && s3 != bad;
+  }
+  return false;  // a flat triangle (not in a valid shell)
+}
+
+// Ray directions: fixed generic ones, then a deterministic pseudo-random sequence.
+Point3 direction(int k) {
+  static const Point3 fixed[6] = {{0.5773502691896258, 0.6123724356957945, 0.5400617248673217},
+                                  {-0.7071067811865476, 0.3090169943749474, 0.6363961030678927},
+                                  {0.2360679774997897, -0.9428090415820634, 0.2357022603955158},
+                                  {-0.3819660112501051, -0.4472135954999579, -0.8090169943749475},
+                                  {0.8660254037844386, -0.1736481776669303, -0.4694715627858908},
+                                  {-0.1545084971874737, 0.9876883405951378, -0.0261769483078731}};
+  if (k < 6) return fixed[k];
+  std::uint64_t x = 0x9E3779B97F4A7C15ull * std::uint64_t(k + 1);
+  auto next = [&] {
+    x ^= x >> 33;
+    x *= 0xFF51AFD7ED558CCDull;
+    x ^= x >> 29;
+    return double(x >> 11) / double(1ull << 53) * 2 - 1;
+  };
+  return {next(), next(), next()};
+}
+
+PointLocation parity_location(const SkeletonMesh& m, const std::vector<Tri>& tris, const Point3& q) {
+  Point3 lo = m.node(tris[0].a), hi = lo;
+  for (const Tri& t : tris)
+    for (Index n : {t.a, t.b, t.c}) {
+      const Point3& p = m.node(n);
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+  // On the shell?
+  for (const Tri& t : tris) {
+    const Point3 &a = m.node(t.a), &b = m.node(t.b), &c = m.node(t.c);
+    if (orient3d(a, b, c, q) == Sign::Zero && coplanar_in_triangle(a, b, c, q)) return PointLocation::Boundary;
+  }
+  // A length that takes the segment's end beyond the bounding box along every direction
+  // whose largest component is at least 1/2 (shorter directions are skipped).
+  double reach = 1;
+  for (int axis = 0; axis < 3; ++axis)
+    reach = std::max(reach, std::abs(q[axis] - lo[axis]) + std::abs(q[axis] - hi[axis]) + (hi[axis] - lo[axis]));
+  reach *= 4;
+  for (int k = 0; k < 64; ++k) {
+    const Point3 d = direction(k);
+    const double big = std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)});
+    if (big < 0.5) continue;
+    const Point3 r{q.x + reach * d.x, q.y + reach * d.y, q.z + reach * d.z};
+    bool degenerate = false, inside = false;
+    for (const Tri& t : tris) {
+      const Point3 &a = m.node(t.a), &b = m.node(t.b), &c = m.node(t.c);
+      const Sign sq = orient3d(a, b, c, q), sr = orient3d(a, b, c, r);
+      if (sq == Sign::Zero && sr == Sign::Zero) {
+        degenerate = true;  // the segment lies in the triangle's plane
+        break;
+      }
+      // q in the plane (but not in the triangle: tested above) or r in it (r is outside the
+      // bounding box, so not in the triangle): the segment touches the plane off the triangle.
+      if (sq == Sign::Zero || sr == Sign::Zero || sq == sr) continue;
+      const Sign s1 = orient3d(q, r, a, b), s2 = orient3d(q, r, b, c), s3 = orient3d(q, r, c, a);
+      const bool pos = s1 == Sign::Positive || s2 == Sign::Positive || s3 == Sign::Positive;
+      const bool neg = s1 == Sign::Negative || s2 == Sign::Negative || s3 == Sign::Negative;
+      if (pos && neg) continue;  // the line passes beside the triangle
+      if (s1 == Sign::Zero || s2 == Sign::Zero || s3 == Sign::Zero) {
+        degenerate = true;  // through an edge or a vertex
+        break;
+      }
+      inside = !inside;
+    }
+    if (!degenerate) return inside ? PointLocation::Inside : PointLocation::Outside;
+  }
+  throw kernel::AssertionError("point location: every ray direction meets an edge of the shell");
+}
+
+}  // namespace
+
+PointLocation locate_in_polyhedron(const SkeletonMesh& m, Index p, const Point3& q, bool force_parity) {
+  std::vector<Tri> tris;
+  bool planar = true;
+  shell_triangles(m, p, tris, planar);
+  if (tris.empty()) return PointLocation::Outside;
+  if (force_parity || !planar || !m.polyhedron(p).convex) return parity_location(m, tris, q);
+  bool on = false;
+  for (const Tri& t : tris) {
+    const Sign s = orient3d(m.node(t.a), m.node(t.b), m.node(t.c), q);
+    if (s == Sign::Positive) return PointLocation::Outside;  // beyond this outward face
+    on |= s == Sign::Zero;
+  }
+  return on ? PointLocation::Boundary : PointLocation::Inside;
+}
+
+std::vector<Index> polyhedra_containing(const SkeletonMesh& m, std::span<const Index> candidates, const Point3& q) {
+  std::vector<Index> out;
+  std::vector<OrientedFace> shell;
+  for (Index p : candidates) {
+    if (p < 0 || !m.polyhedron(p).alive) continue;
+    shell.clear();
+    m.youngest_shell(p, shell);
+    bool outside = false;
+    for (int axis = 0; axis < 3 && !outside; ++axis) {
+      double lo = HUGE_VAL, hi = -HUGE_VAL;
+      for (OrientedFace o : shell) {
+        const Face& fc = m.face(face_of(o));
+        for (int k = 0; k < fc.corner_count(); ++k) {
+          lo = std::min(lo, m.node(fc.nodes[k])[axis]);
+          hi = std::max(hi, m.node(fc.nodes[k])[axis]);
+        }
+      }
+      outside = q[axis] < lo || q[axis] > hi;  // exact comparisons of doubles
+    }
+    if (outside) continue;
+    if (locate_in_polyhedron(m, p, q) != PointLocation::Outside) out.push_back(p);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+std::vector<Index> small_fracture_polyhedra(const SkeletonMesh& m, Fracture& f, std::vector<std::uint8_t>& rib_state,
+                                            const std::function<bool(const Face&)>& edge_crosses_face) {
+  f.no_rib_crossing = true;
+  const std::string name = "fracture " + std::to_string(f.index);
+  if (f.limit == io::FractureLimit::Truncated) {
+    // Truncation keeps the polyhedra whose cross-section the polygon covers; a polygon that
+    // crosses no rib covers none.
+    f.warnings.push_back(name +
+                         " crosses no rib of the mesh: truncated, it covers no polyhedron's cross-section and is "
+                         "left out (use limit recovered or extended to mesh it)");
+    return {};
+  }
+  std::vector<std::uint8_t> face_seen(m.face_count(), 0), polyhedron_seen(m.polyhedron_count(), 0);
+  std::vector<Index> touched, around;
+  // Polyhedra on both sides of the faces the polygon's edges meet; and, for point location,
+  // every polyhedron around a straddling rib.
+  for (Index r = 0; r < Index(rib_state.size()); ++r) {
+    if (rib_state[r] == 0) continue;
+    const Card first = m.rib(r).first_card;
+    Card c = first;
+    do {
+      const Index g = face_of_card(c);
+      c = m.next_card(c);
+      if (face_seen[g]) continue;
+      face_seen[g] = 1;
+      const Face& fc = m.face(g);
+      for (Index p : fc.polyhedra)
+        if (p >= 0 && !polyhedron_seen[p]) {
+          polyhedron_seen[p] = 1;
+          around.push_back(p);
+        }
+      if (edge_crosses_face(fc))
+        for (Index p : fc.polyhedra)
+          if (p >= 0) touched.push_back(p);
+    } while (c != first);
+  }
+  if (touched.empty() && !around.empty()) {
+    // No face met: the polygon lies inside one polyhedron's closure, or outside the mesh.
+    Point3 centroid{0, 0, 0};
+    const double n = double(f.polygon.size());
+    for (const Point3& p : f.polygon.corners()) centroid = {centroid.x + p.x / n, centroid.y + p.y / n, centroid.z + p.z / n};
+    touched = polyhedra_containing(m, around, centroid);
+    for (std::size_t k = 0; k < f.polygon.size() && touched.empty(); ++k)
+      touched = polyhedra_containing(m, around, f.polygon.corner(k));
+  }
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  if (touched.empty()) {
+    f.warnings.push_back(name + " crosses no rib of the mesh and lies in no polyhedron of it (outside the domain); "
+                                "it is left out");
+    return {};
+  }
+  // Their straddling ribs are the intersected ribs; a polyhedron without any is touched by
+  // the plane at nodes only and has no cross-section.
+  std::vector<Index> kept;
+  std::vector<OrientedFace> shell;
+  for (Index p : touched) {
+    shell.clear();
+    m.youngest_shell(p, shell);
+    bool any = false;
+    for (OrientedFace o : shell) {
+      const Face& fc = m.face(face_of(o));
+      for (int k = 0; k < fc.corner_count(); ++k)
+        if (rib_state[fc.ribs[k]] != 0) {
+          rib_state[fc.ribs[k]] = 2;
+          any = true;
+        }
+    }
+    if (any) kept.push_back(p);
+  }
+  if (kept.empty())
+    f.warnings.push_back(name + " crosses no rib of the mesh and its plane cuts no rib of the polyhedra it touches "
+                                "(only nodes); it is left out");
+  return kept;
+}
+
+}  // namespace dfn::mesher
