@@ -510,7 +510,7 @@ TEST_CASE("a self-intersecting shell throws TetgenError") {
 
 TEST_CASE("an internal assertion of TetGen is a TetgenError, not an abort") {
   // A folded shell from a random network (before TolAngle snaps were bounded): TetGen 1.5
-  // stops on an assert (in insphere_s(); the C library prints the message).
+  // stops on an assert (in insphere_s()).
   Shell s;
   s.points = {
       {0.031795136097482649, 0.33333333333333331, 0.038337452423841595},

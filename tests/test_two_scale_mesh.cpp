@@ -270,7 +270,7 @@ TEST_CASE("Berre case 4: the 106 contacts of the field network, T-terminations w
   CHECK(b.with_path == 106);
 }
 
-TEST_CASE("fractures that cross no rib: inside a cell, across a face, in a face's plane; truncated left out") {
+TEST_CASE("fractures that cross no rib: inside a cell, across a face, in a face's plane, truncated left out") {
   for (auto type : {io::CellType::Hexahedron, io::CellType::Prism}) {
     INFO(int(type));
     const io::Mesh coarse = box(type, 2, 2, 2);

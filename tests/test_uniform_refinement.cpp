@@ -396,7 +396,7 @@ TEST_CASE("refinement of a non-dyadic, sheared box keeps volume and orientation"
   }
 }
 
-TEST_CASE("levels 0 is a copy; bad arguments are input errors", "[uniform_refinement]") {
+TEST_CASE("levels 0 is a copy, bad arguments are input errors", "[uniform_refinement]") {
   const Mesh box = make_box(CellType::Prism, {1, 1, 1});
   std::vector<std::int64_t> parent;
   CHECK(refine_uniformly(box, 0, &parent) == box);

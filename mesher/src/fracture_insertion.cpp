@@ -556,7 +556,7 @@ Index try_face_incorporation(const SkeletonMesh& m, const std::vector<Index>& no
 // triangulation of the loop projected on the fracture's coordinate plane.
 // Empty when the loop does not project to a simple polygon along `axis`.
 std::vector<std::array<Index, 3>> triangulate_sub_polygon(const SkeletonMesh& m, int axis,
-                                                          const std::vector<Index>& v) {
+                                                          const std::vector<Index>& v, bool other_diagonal = false) {
   const int n = int(v.size());
   const int u0 = (axis + 1) % 3, u1 = (axis + 2) % 3;
   auto coord = [&](Index node, int a) { const Point3& p = m.node(node); return a == 0 ? p.x : a == 1 ? p.y : p.z; };
@@ -588,7 +588,11 @@ std::vector<std::array<Index, 3>> triangulate_sub_polygon(const SkeletonMesh& m,
     auto quality = [&](Index a, Index b, Index c, Index d) {  // triangles (a, b, c), (a, c, d)
       return std::min(min_angle(m.node(a), m.node(b), m.node(c)), min_angle(m.node(a), m.node(c), m.node(d)));
     };
-    const bool use02 = d02 && (!d13 || quality(v[0], v[1], v[2], v[3]) >= quality(v[1], v[2], v[3], v[0]));
+    bool use02 = d02 && (!d13 || quality(v[0], v[1], v[2], v[3]) >= quality(v[1], v[2], v[3], v[0]));
+    if (other_diagonal) {
+      if (!(d02 && d13)) return out;
+      use02 = !use02;
+    }
     if (use02) {
       out.push_back({v[0], v[1], v[2]});
       out.push_back({v[0], v[2], v[3]});
@@ -1136,8 +1140,14 @@ void mesh_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>
         }
         // In the fracture's coordinate plane; if snapping bent the loop too much for that,
         // in the plane that best fits the loop (Newell's normal).
-        auto tris = triangulate_sub_polygon(m, f.polygon.projection_axis(), nodes);
-        if (tris.empty()) tris = triangulate_sub_polygon(m, newell_axis(m, nodes), nodes);
+        int axis = f.polygon.projection_axis();
+        auto tris = triangulate_sub_polygon(m, axis, nodes);
+        if (tris.empty()) tris = triangulate_sub_polygon(m, axis = newell_axis(m, nodes), nodes);
+        if (nodes.size() == 4 && !tris.empty() && overlaps_existing_face(m, nodes, loop_ribs, tris)) {
+          // A quadrilateral has another diagonal, which may not lie on the existing face.
+          auto other = triangulate_sub_polygon(m, axis, nodes, true);
+          if (!other.empty()) tris = std::move(other);
+        }
         if (tris.empty() || overlaps_existing_face(m, nodes, loop_ribs, tris)) {
           // Snapping laid this piece onto an existing face, or bent it past any projection:
           // meshing it would fold the shell.

@@ -9,6 +9,9 @@
 #include <charconv>
 #include <csetjmp>
 #include <csignal>
+#include <cstdio>
+#include <fcntl.h>
+#include <unistd.h>
 #include <cmath>
 #include <mutex>
 #include <new>
@@ -300,10 +303,23 @@ std::vector<tetgenmesh*>& abandoned() {
   return meshes;
 }
 
-// SIGABRT goes to jump_out_of_tetgen while it exists.
+// While it exists, SIGABRT goes to jump_out_of_tetgen, and the process's standard output
+// and error go to /dev/null: TetGen prints some diagnoses even with -Q ("Found two segments
+// intersect each other"), and the C library prints a failed assertion, which here becomes
+// a TetgenError that says so.
 class AbortTrap {
  public:
   explicit AbortTrap(sigjmp_buf* target) {
+    std::fflush(stdout);
+    std::fflush(stderr);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (null >= 0) {
+      saved_out_ = ::dup(STDOUT_FILENO);
+      saved_err_ = ::dup(STDERR_FILENO);
+      ::dup2(null, STDOUT_FILENO);
+      ::dup2(null, STDERR_FILENO);
+      ::close(null);
+    }
     struct sigaction sa {};
     sa.sa_handler = jump_out_of_tetgen;
     sigemptyset(&sa.sa_mask);
@@ -313,12 +329,23 @@ class AbortTrap {
   ~AbortTrap() {
     abort_target = nullptr;
     sigaction(SIGABRT, &previous_, nullptr);
+    std::fflush(stdout);
+    std::fflush(stderr);
+    if (saved_out_ >= 0) {
+      ::dup2(saved_out_, STDOUT_FILENO);
+      ::close(saved_out_);
+    }
+    if (saved_err_ >= 0) {
+      ::dup2(saved_err_, STDERR_FILENO);
+      ::close(saved_err_);
+    }
   }
   AbortTrap(const AbortTrap&) = delete;
   AbortTrap& operator=(const AbortTrap&) = delete;
 
  private:
   struct sigaction previous_ {};
+  int saved_out_ = -1, saved_err_ = -1;
 };
 
 struct TetgenOutput {
@@ -400,7 +427,7 @@ TetgenOutput run_tetgen(const Shell& shell, const std::string& switches) {
       tetgen_fail(1, "TetGen failed: out of memory");
     }
     if (!mesh)
-      tetgen_fail(11, "TetGen stopped on an internal assertion (printed above; a degenerate or "
+      tetgen_fail(11, "TetGen stopped on an internal assertion (a degenerate or "
                       "self-intersecting shell of " + std::to_string(n) + " points, " +
                       std::to_string(nt) + " triangles; switches \"" + switches + "\")");
     delete mesh;
