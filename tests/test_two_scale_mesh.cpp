@@ -349,3 +349,51 @@ TEST_CASE("axis-parallel fractures at unrepresentable positions: no sliver cone 
           r.stats.polyhedra);
   }
 }
+
+// Two networks of bench/random_networks (seed 1) with large snapping tolerances.
+TEST_CASE("a cut that snapping bends out of its polyhedron is not meshed there (it used to be refused)") {
+  // Pyramids 3x1x3, TolDist 0.05, TolAngle 0.05 (run 137): fracture 1's triangulated
+  // sub-polygon left its polyhedron at a loop edge, and the surface did not separate it.
+  const io::Mesh coarse = box(io::CellType::Pyramid, 3, 1, 3);
+  io::FractureList list;
+  list.fractures.push_back(spec(0, {{0.7595231081185403, 0.7920629755056736, -0.23294234563131966}, {-0.0916615768753426, 0.23575533270985996, 0.3851234284123173}, {0.44297313032535024, -0.3626338094473965, 1.0891798652653009}, {1.5096357855495453, -0.20190203476843555, 0.9328107236172152}, {1.6567634327562253, 0.4593527056176924, 0.17475329063619893}}, io::FractureLimit::Truncated));
+  list.fractures.push_back(spec(1, {{0.756850657918044, 0.49043763446913, 0.8194912151201341}, {0.3395984002030173, 0.5853098252441242, 0.4220515644368594}, {0.4286677262172041, 0.4189758695330532, -0.10711551506253775}, {0.9036075821978178, 0.17009841125123865, -0.2469062021027129}, {1.3109110220198181, 0.08330734533903578, 0.1655153834324346}, {1.2091738735933988, 0.25267506140777735, 0.6832610484215468}}, io::FractureLimit::Recovered));
+  list.fractures.push_back(spec(2, {{0.33892586712607975, 0.37953280603809153, -0.16293229517891727}, {0.14658581239650958, 0.6420003057329302, 0.24477231293984658}, {0.4156937663436491, 0.37264288829503306, 0.6142253352644538}, {0.6625059298053533, 0.05219042862502937, 0.24805329409585766}}, io::FractureLimit::Recovered));
+  TwoScaleOptions options;
+  options.tol_dist = 0.05;
+  options.tol_angle = 0.05;
+  const auto r = build_two_scale_mesh(coarse, list, options);
+  io::TwoScaleCheckOptions o;
+  o.coarse = &coarse;
+  o.fractures = &list;
+  o.tol_dist = 0.05;
+  o.tol_angle = 0.05;
+  const auto report = io::check_two_scale_mesh(r.mesh, o);
+  INFO(io::format_report(report));
+  CHECK(report.ok());
+}
+
+TEST_CASE("a surface that snapping folds onto itself is refused by name, never written") {
+  // Pyramids 3x1x2, TolDist 0.05 (run 228): two faces incorporated from both sides and a
+  // new one met on one edge of fracture 1, a non-manifold surface that passed as a mesh.
+  const io::Mesh coarse = box(io::CellType::Pyramid, 3, 1, 2);
+  io::FractureList list;
+  list.fractures.push_back(spec(0, {{0.09295067918288011, 0.43486169944106196, 0.9416501281934689}, {-0.4140503772532745, 1.1931929829605736, 0.44074415957469426}, {0.3411236870509019, 1.3026264501893414, -0.40958160475815153}, {0.9936110547983701, 0.44449907712608233, 0.0832609151218558}}, io::FractureLimit::Truncated));
+  list.fractures.push_back(spec(1, {{0.5579563503726412, -0.6964239295809342, 1.2595280839432532}, {-0.33307617066066375, 0.37415660518666644, 0.348460070132385}, {0.8657103476346835, 0.8519705892289999, -0.5315020987588206}, {1.9559862836637847, -0.3287774709194699, 0.44143043726401493}}, io::FractureLimit::Truncated));
+  TwoScaleOptions options;
+  options.tol_dist = 0.05;
+  options.tol_angle = 0;
+  try {
+    const auto r = build_two_scale_mesh(coarse, list, options);
+    io::TwoScaleCheckOptions o;
+    o.coarse = &coarse;
+    o.fractures = &list;
+    o.tol_dist = 0.05;
+    o.tol_angle = 0;
+    const auto report = io::check_two_scale_mesh(r.mesh, o);
+    INFO(io::format_report(report));
+    CHECK(report.ok());  // (a later fix may mesh it; it must then be valid)
+  } catch (const kernel::InputError& e) {
+    CHECK_THAT(std::string(e.what()), Catch::Contains("fracture 1") && Catch::Contains("folds onto itself"));
+  }
+}

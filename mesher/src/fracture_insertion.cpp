@@ -679,6 +679,47 @@ bool overlaps_existing_face(const SkeletonMesh& m, const std::vector<Index>& nod
   return false;
 }
 
+// Does every triangle of a sub-polygon at a loop edge point into polyhedron p? Around the
+// edge's rib the triangle must fall, in the exact dihedral order, strictly inside a gap
+// between two consecutive faces that p owns. Snapping can bend a loop so that its
+// triangulation leaves p there; such a cut would not separate p (and polyhedron assembly
+// would walk out of it).
+bool cut_points_into(SkeletonMesh& m, Index p, const std::vector<Index>& nodes, const std::vector<Index>& ribs,
+                     const std::vector<std::array<Index, 3>>& tris) {
+  const int n = int(nodes.size());
+  for (int j = 0; j < n; ++j) {
+    const Index a = nodes[j], b = nodes[(j + 1) % n];
+    Index apex = kNone;
+    for (const auto& t : tris)
+      for (int k = 0; k < 3 && apex == kNone; ++k)
+        if ((t[k] == a && t[(k + 1) % 3] == b) || (t[k] == b && t[(k + 1) % 3] == a)) apex = t[(k + 2) % 3];
+    if (apex == kNone) return false;
+    const Index r = ribs[j];
+    if (!m.rib(r).rolodex_sorted) m.sort_rolodex(r);
+    const Point3& o = m.node(m.rib(r).nodes[0]);
+    const Point3& d = m.node(m.rib(r).nodes[1]);
+    const Point3& q = m.node(apex);
+    const Card first = m.rib(r).first_card;
+    bool inside = false;
+    Card c = first;
+    do {
+      const Card next = m.next_card(c);
+      const kernel::DihedralOrder order(o, d, m.card_point(c));
+      if (order.range(q) != kernel::AngleRange::Zero &&
+          (next == c || order.compare(q, m.card_point(next)) == kernel::Comparison::Smaller ||
+           order.range(m.card_point(next)) == kernel::AngleRange::Zero)) {
+        // q lies in the gap that opens from c towards increasing angles: whose is it?
+        const Face& fc = m.face(face_of_card(c));
+        inside = fc.polyhedra[m.card_aligned(c) ? 0 : 1] == p;
+        break;
+      }
+      c = next;
+    } while (c != first);
+    if (!inside) return false;
+  }
+  return true;
+}
+
 // Snapping can make a sub-polygon's loop revisit a node: a spike (a rib walked there and
 // back) or a pinch (two loops through one node). Spikes are removed and pinches split, so
 // every loop left is simple (or has fewer than 3 nodes: collapsed). ribs[j] joins nodes[j]
@@ -1148,12 +1189,14 @@ void mesh_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>
           auto other = triangulate_sub_polygon(m, axis, nodes, true);
           if (!other.empty()) tris = std::move(other);
         }
-        if (tris.empty() || overlaps_existing_face(m, nodes, loop_ribs, tris)) {
-          // Snapping laid this piece onto an existing face, or bent it past any projection:
-          // meshing it would fold the shell.
+        const bool overlaps = !tris.empty() && overlaps_existing_face(m, nodes, loop_ribs, tris);
+        if (tris.empty() || overlaps || !cut_points_into(m, P, nodes, loop_ribs, tris)) {
+          // Snapping laid this piece onto an existing face, bent it past any projection, or
+          // bent it out of its polyhedron: meshing it would fold the shell.
           if (failure.empty())
             failure = tris.empty() ? "does not project to a simple polygon after snapping"
-                                   : "would overlap an existing face after snapping";
+                      : overlaps   ? "would overlap an existing face after snapping"
+                                   : "would leave its polyhedron after snapping";
           continue;
         }
         if (options.min_dihedral > 0)
@@ -1320,6 +1363,29 @@ void insert_fracture(SkeletonMesh& m, Fracture& f, const InsertionOptions& optio
   mesh_cut(m, f, s, cut, options, {}, options.min_dihedral >= 0 ? &retry : nullptr);
   if (!retry.polyhedra.empty()) retry_in_tetrahedra(m, f, retry, options);
   if (f.limit == io::FractureLimit::Recovered) recover_boundaries(m, f, s, options);
+  // A face incorporated from both of its sides is listed twice (the surface faces are all
+  // youngest here).
+  std::sort(f.surface.begin(), f.surface.end());
+  f.surface.erase(std::unique(f.surface.begin(), f.surface.end()), f.surface.end());
+  // Snapping can still fold the surface onto itself: three faces on one rib (a fin). Refuse
+  // rather than write a surface that is not a manifold.
+  std::vector<Index> used;
+  for (Index g : f.surface) {
+    const Face& fc = m.face(g);
+    for (int k = 0; k < fc.corner_count(); ++k) used.push_back(fc.ribs[k]);
+  }
+  std::sort(used.begin(), used.end());
+  for (std::size_t i = 0; i + 2 < used.size(); ++i)
+    if (used[i] == used[i + 2]) {
+      const Rib& rb = m.rib(used[i]);
+      std::ostringstream where;
+      where.precision(17);
+      where << "(" << m.node(rb.nodes[0]).x << ", " << m.node(rb.nodes[0]).y << ", " << m.node(rb.nodes[0]).z
+            << ") - (" << m.node(rb.nodes[1]).x << ", " << m.node(rb.nodes[1]).y << ", " << m.node(rb.nodes[1]).z
+            << ")";
+      fracture_error(f, "after snapping, its surface folds onto itself (three faces on the edge " + where.str() +
+                            "); lower TolDist or TolAngle");
+    }
 }
 
 }  // namespace dfn::mesher
