@@ -699,19 +699,20 @@ bool cut_points_into(SkeletonMesh& m, Index p, const std::vector<Index>& nodes, 
     const Point3& o = m.node(m.rib(r).nodes[0]);
     const Point3& d = m.node(m.rib(r).nodes[1]);
     const Point3& q = m.node(apex);
+    // The gaps p owns around r: from card c towards increasing angles up to the next card.
+    // (Side 0 of a face aligned with its rib opens towards increasing angles.)
     const Card first = m.rib(r).first_card;
     bool inside = false;
     Card c = first;
     do {
       const Card next = m.next_card(c);
-      const kernel::DihedralOrder order(o, d, m.card_point(c));
-      if (order.range(q) != kernel::AngleRange::Zero &&
-          (next == c || order.compare(q, m.card_point(next)) == kernel::Comparison::Smaller ||
-           order.range(m.card_point(next)) == kernel::AngleRange::Zero)) {
-        // q lies in the gap that opens from c towards increasing angles: whose is it?
-        const Face& fc = m.face(face_of_card(c));
-        inside = fc.polyhedra[m.card_aligned(c) ? 0 : 1] == p;
-        break;
+      const Face& fc = m.face(face_of_card(c));
+      if (fc.polyhedra[m.card_aligned(c) ? 0 : 1] == p) {
+        const kernel::DihedralOrder order(o, d, m.card_point(c));
+        inside = order.range(q) != kernel::AngleRange::Zero &&
+                 (next == c || order.range(m.card_point(next)) == kernel::AngleRange::Zero ||
+                  order.compare(q, m.card_point(next)) == kernel::Comparison::Smaller);
+        if (inside) break;
       }
       c = next;
     } while (c != first);
@@ -1111,6 +1112,7 @@ void mesh_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>
   decide_intersection_points(m, f.polygon.plane(), s, ribs, options.tol_dist, &on_surface);
   const std::vector<Index> faces = intersected_faces(m, ribs);
   impose_tol_angle(m, f, s, faces, options.tol_angle);
+  const Index first_new_node = Index(m.node_count());
   create_intersection_nodes(m, f, s, ribs);
   refine_intersected_faces(m, f, s, faces);
 
@@ -1190,7 +1192,11 @@ void mesh_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>
           if (!other.empty()) tris = std::move(other);
         }
         const bool overlaps = !tris.empty() && overlaps_existing_face(m, nodes, loop_ribs, tris);
-        if (tris.empty() || overlaps || !cut_points_into(m, P, nodes, loop_ribs, tris)) {
+        // Only a loop through existing (snapped) nodes can be bent out of P: a loop of new
+        // points lies in the fracture's plane, and so does its triangulation.
+        const bool snapped_loop =
+            std::any_of(nodes.begin(), nodes.end(), [&](Index n) { return n < first_new_node; });
+        if (tris.empty() || overlaps || (snapped_loop && !cut_points_into(m, P, nodes, loop_ribs, tris))) {
           // Snapping laid this piece onto an existing face, bent it past any projection, or
           // bent it out of its polyhedron: meshing it would fold the shell.
           if (failure.empty())
