@@ -9,6 +9,7 @@
 #include "dfnkit/kernel/error.h"
 #include "dfnkit/kernel/orient.h"
 #include "dfnkit/mesher/fracture_insertion.h"
+#include "support/skeleton_volume.h"
 #include "dfnkit/mesher/small_fracture.h"
 
 using namespace dfn;
@@ -33,22 +34,7 @@ void require_valid(const SkeletonMesh& sk) {
   REQUIRE(ok);
 }
 
-double shell_volume(const SkeletonMesh& sk, Index p) {
-  std::vector<OrientedFace> ys;
-  sk.youngest_shell(p, ys);
-  double v = 0;
-  for (OrientedFace o : ys) {
-    const Face& f = sk.face(face_of(o));
-    std::vector<Point3> loop;
-    for (int k = 0; k < f.corner_count(); ++k) loop.push_back(sk.node(f.nodes[k]));
-    if (side_of(o) == 0) std::reverse(loop.begin(), loop.end());
-    for (std::size_t k = 1; k + 1 < loop.size(); ++k) {
-      const auto &a = loop[0], &b = loop[k], &c = loop[k + 1];
-      v += (a.x * (b.y * c.z - b.z * c.y) - a.y * (b.x * c.z - b.z * c.x) + a.z * (b.x * c.y - b.y * c.x)) / 6;
-    }
-  }
-  return v;
-}
+using test::shell_volume;
 
 double surface_area(const SkeletonMesh& sk, const Fracture& f) {
   double a = 0;

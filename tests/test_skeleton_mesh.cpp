@@ -8,6 +8,7 @@
 #include "dfnkit/io/box.h"
 #include "dfnkit/kernel/error.h"
 #include "dfnkit/mesher/skeleton_mesh.h"
+#include "support/skeleton_volume.h"
 
 using namespace dfn;
 using namespace dfn::mesher;
@@ -30,26 +31,7 @@ void require_valid(const SkeletonMesh& sk) {
   REQUIRE(ok);
 }
 
-// Volume enclosed by polyhedron p's youngest shell (divergence theorem with outward loops),
-// computed here independently of the mesher's orientation bookkeeping except the side bit.
-double shell_volume(const SkeletonMesh& sk, Index p) {
-  std::vector<OrientedFace> ys;
-  sk.youngest_shell(p, ys);
-  double v = 0;
-  for (OrientedFace o : ys) {
-    const Face& f = sk.face(face_of(o));
-    std::vector<kernel::Point3> loop;
-    for (int k = 0; k < f.corner_count(); ++k) loop.push_back(sk.node(f.nodes[k]));
-    if (side_of(o) == 0) std::reverse(loop.begin(), loop.end());  // outward
-    for (std::size_t k = 1; k + 1 < loop.size(); ++k) {
-      const auto& a = loop[0];
-      const auto& b = loop[k];
-      const auto& c = loop[k + 1];
-      v += (a.x * (b.y * c.z - b.z * c.y) - a.y * (b.x * c.z - b.z * c.x) + a.z * (b.x * c.y - b.y * c.x)) / 6;
-    }
-  }
-  return v;
-}
+using test::shell_volume;
 
 }  // namespace
 

@@ -679,6 +679,14 @@ bool overlaps_existing_face(const SkeletonMesh& m, const std::vector<Index>& nod
   return false;
 }
 
+// The corner opposite edge (a, b) in the triangle of `tris` that has that edge, or kNone.
+Index apex_at_edge(const std::vector<std::array<Index, 3>>& tris, Index a, Index b) {
+  for (const auto& t : tris)
+    for (int k = 0; k < 3; ++k)
+      if ((t[k] == a && t[(k + 1) % 3] == b) || (t[k] == b && t[(k + 1) % 3] == a)) return t[(k + 2) % 3];
+  return kNone;
+}
+
 // Does every triangle of a sub-polygon at a loop edge point into polyhedron p? Around the
 // edge's rib the triangle must fall, in the exact dihedral order, strictly inside a gap
 // between two consecutive faces that p owns. Snapping can bend a loop so that its
@@ -689,10 +697,7 @@ bool cut_points_into(SkeletonMesh& m, Index p, const std::vector<Index>& nodes, 
   const int n = int(nodes.size());
   for (int j = 0; j < n; ++j) {
     const Index a = nodes[j], b = nodes[(j + 1) % n];
-    Index apex = kNone;
-    for (const auto& t : tris)
-      for (int k = 0; k < 3 && apex == kNone; ++k)
-        if ((t[k] == a && t[(k + 1) % 3] == b) || (t[k] == b && t[(k + 1) % 3] == a)) apex = t[(k + 2) % 3];
+    const Index apex = apex_at_edge(tris, a, b);
     if (apex == kNone) return false;
     const Index r = ribs[j];
     if (!m.rib(r).rolodex_sorted) m.sort_rolodex(r);
@@ -1031,10 +1036,7 @@ double smallest_cut_dihedral(const SkeletonMesh& m, Index p, const std::vector<I
   double smallest = 10;
   for (int j = 0; j < n; ++j) {
     const Index a = nodes[j], b = nodes[(j + 1) % n];
-    Index apex = kNone;
-    for (const auto& t : tris)
-      for (int k = 0; k < 3 && apex == kNone; ++k)
-        if ((t[k] == a && t[(k + 1) % 3] == b) || (t[k] == b && t[(k + 1) % 3] == a)) apex = t[(k + 2) % 3];
+    const Index apex = apex_at_edge(tris, a, b);
     if (apex == kNone) continue;
     const Point3& A = m.node(a);
     const Point3 e = kernel::sub_inexact(m.node(b), A);
