@@ -858,22 +858,6 @@ void recover_boundaries(SkeletonMesh& m, Fracture& f, Scratch& s, const Insertio
   }
 }
 
-// The triangles of polyhedron p's youngest shell, outward, quadrilaterals split by the
-// smallest-id diagonal (the volume mesh's rule).
-void outward_shell_triangles(const SkeletonMesh& m, Index p, std::vector<OrientedFace>& shell,
-                             std::vector<std::array<Index, 3>>& tris) {
-  shell.clear();
-  tris.clear();
-  m.youngest_shell(p, shell);
-  for (OrientedFace o : shell) {
-    const std::size_t before = tris.size();
-    face_triangles(m.face(face_of(o)), tris);
-    // Side 0 is where the normal points: there the face's own order is inward.
-    if (side_of(o) == 0)
-      for (std::size_t k = before; k < tris.size(); ++k) std::swap(tris[k][1], tris[k][2]);
-  }
-}
-
 // Thesis 3.3.2, where to break polyhedron p down to tetrahedra from: a shell vertex, or a
 // new point inside (the centroid of its vertices, or of those on either side of the
 // fracture plane). The cones from it to the shell triangles not touching it must all be

@@ -749,4 +749,18 @@ void face_triangles(const Face& f, std::vector<std::array<Index, 3>>& out) {
   for (const auto& t : quad_triangles(quad_diagonal(ids))) out.push_back({f.nodes[t[0]], f.nodes[t[1]], f.nodes[t[2]]});
 }
 
+void outward_shell_triangles(const SkeletonMesh& mesh, Index p, std::vector<OrientedFace>& shell,
+                             std::vector<std::array<Index, 3>>& out) {
+  shell.clear();
+  out.clear();
+  mesh.youngest_shell(p, shell);
+  for (OrientedFace o : shell) {
+    const std::size_t before = out.size();
+    face_triangles(mesh.face(face_of(o)), out);
+    // Side 0 is where the normal points: there the face's own order is inward.
+    if (side_of(o) == 0)
+      for (std::size_t k = before; k < out.size(); ++k) std::swap(out[k][1], out[k][2]);
+  }
+}
+
 }  // namespace dfn::mesher

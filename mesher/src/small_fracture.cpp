@@ -9,7 +9,6 @@
 
 #include "dfnkit/kernel/error.h"
 #include "dfnkit/kernel/orient.h"
-#include "dfnkit/mesher/tetrahedral_split.h"
 
 namespace dfn::mesher {
 namespace {
@@ -20,34 +19,7 @@ using kernel::orient2d;
 using kernel::orient3d;
 
 // A shell triangle, oriented so that its right-hand normal points out of the polyhedron.
-struct Tri {
-  Index a, b, c;
-};
-
-// The youngest shell of p as outward triangles (quadrilaterals by the smallest-id diagonal);
-// `planar` tells whether every quadrilateral is exactly planar.
-void shell_triangles(const SkeletonMesh& m, Index p, std::vector<Tri>& out, bool& planar) {
-  std::vector<OrientedFace> shell;
-  m.youngest_shell(p, shell);
-  out.clear();
-  planar = true;
-  for (OrientedFace o : shell) {
-    const Face& fc = m.face(face_of(o));
-    // Side 0: the polyhedron is where the face's normal points, so the outward order is reversed.
-    auto add = [&](Index a, Index b, Index c) {
-      if (side_of(o) == 0) out.push_back({a, c, b});
-      else out.push_back({a, b, c});
-    };
-    if (fc.corner_count() == 3) {
-      add(fc.nodes[0], fc.nodes[1], fc.nodes[2]);
-      continue;
-    }
-    const std::array<std::int64_t, 4> ids{fc.nodes[0], fc.nodes[1], fc.nodes[2], fc.nodes[3]};
-    for (const auto& t : quad_triangles(quad_diagonal(ids))) add(fc.nodes[t[0]], fc.nodes[t[1]], fc.nodes[t[2]]);
-    if (orient3d(m.node(fc.nodes[0]), m.node(fc.nodes[1]), m.node(fc.nodes[2]), m.node(fc.nodes[3])) != Sign::Zero)
-      planar = false;
-  }
-}
+using Tri = std::array<Index, 3>;
 
 // Exactly: does q, coplanar with the non-degenerate triangle (a, b, c), lie in it (closed)?
 bool coplanar_in_triangle(const Point3& a, const Point3& b, const Point3& c, const Point3& q) {
@@ -84,16 +56,16 @@ Point3 direction(int k) {
 }
 
 PointLocation parity_location(const SkeletonMesh& m, const std::vector<Tri>& tris, const Point3& q) {
-  Point3 lo = m.node(tris[0].a), hi = lo;
+  Point3 lo = m.node(tris[0][0]), hi = lo;
   for (const Tri& t : tris)
-    for (Index n : {t.a, t.b, t.c}) {
+    for (Index n : t) {
       const Point3& p = m.node(n);
       lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
       hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
     }
   // On the shell?
   for (const Tri& t : tris) {
-    const Point3 &a = m.node(t.a), &b = m.node(t.b), &c = m.node(t.c);
+    const Point3 &a = m.node(t[0]), &b = m.node(t[1]), &c = m.node(t[2]);
     if (orient3d(a, b, c, q) == Sign::Zero && coplanar_in_triangle(a, b, c, q)) return PointLocation::Boundary;
   }
   // A length that takes the segment's end beyond the bounding box along every direction
@@ -109,7 +81,7 @@ PointLocation parity_location(const SkeletonMesh& m, const std::vector<Tri>& tri
     const Point3 r{q.x + reach * d.x, q.y + reach * d.y, q.z + reach * d.z};
     bool degenerate = false, inside = false;
     for (const Tri& t : tris) {
-      const Point3 &a = m.node(t.a), &b = m.node(t.b), &c = m.node(t.c);
+      const Point3 &a = m.node(t[0]), &b = m.node(t[1]), &c = m.node(t[2]);
       const Sign sq = orient3d(a, b, c, q), sr = orient3d(a, b, c, r);
       if (sq == Sign::Zero && sr == Sign::Zero) {
         degenerate = true;  // the segment lies in the triangle's plane
@@ -136,14 +108,22 @@ PointLocation parity_location(const SkeletonMesh& m, const std::vector<Tri>& tri
 }  // namespace
 
 PointLocation locate_in_polyhedron(const SkeletonMesh& m, Index p, const Point3& q, bool force_parity) {
+  std::vector<OrientedFace> shell;
   std::vector<Tri> tris;
+  outward_shell_triangles(m, p, shell, tris);
+  // The half-space test needs every quadrilateral exactly planar.
   bool planar = true;
-  shell_triangles(m, p, tris, planar);
+  for (OrientedFace o : shell) {
+    const Face& fc = m.face(face_of(o));
+    if (fc.corner_count() == 4 &&
+        orient3d(m.node(fc.nodes[0]), m.node(fc.nodes[1]), m.node(fc.nodes[2]), m.node(fc.nodes[3])) != Sign::Zero)
+      planar = false;
+  }
   if (tris.empty()) return PointLocation::Outside;
   if (force_parity || !planar || !m.polyhedron(p).convex) return parity_location(m, tris, q);
   bool on = false;
   for (const Tri& t : tris) {
-    const Sign s = orient3d(m.node(t.a), m.node(t.b), m.node(t.c), q);
+    const Sign s = orient3d(m.node(t[0]), m.node(t[1]), m.node(t[2]), q);
     if (s == Sign::Positive) return PointLocation::Outside;  // beyond this outward face
     on |= s == Sign::Zero;
   }

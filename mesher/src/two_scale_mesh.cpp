@@ -463,16 +463,7 @@ TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureLi
         ++st.untouched_elements;
         continue;
       }
-      shell.clear();
-      sk.youngest_shell(p, shell);
-      tris.clear();
-      for (OrientedFace o : shell) {
-        const std::size_t before = tris.size();
-        face_triangles(sk.face(face_of(o)), tris);
-        // Outward loops: the face's own order when the polyhedron is on side 1.
-        if (side_of(o) == 0)
-          for (std::size_t k = before; k < tris.size(); ++k) std::swap(tris[k][1], tris[k][2]);
-      }
+      outward_shell_triangles(sk, p, shell, tris);
       tetgen::Shell ts;
       local.clear();
       for (Tri& t : tris) {

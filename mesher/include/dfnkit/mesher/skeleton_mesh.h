@@ -239,4 +239,10 @@ class SkeletonMesh {
 /// volume mesh applies on both sides of every face.
 void face_triangles(const Face& f, std::vector<std::array<Index, 3>>& out);
 
+/// The triangles of polyhedron p's youngest shell (face_triangles of each face), oriented so
+/// that their right-hand normals point out of p. `shell` is scratch; it holds p's youngest
+/// shell on return.
+void outward_shell_triangles(const SkeletonMesh& mesh, Index p, std::vector<OrientedFace>& shell,
+                             std::vector<std::array<Index, 3>>& out);
+
 }  // namespace dfn::mesher
