@@ -73,7 +73,7 @@ PY
 fi
 
 if [[ $what == case4 || $what == all ]]; then
-  cfg=../shared/benchmarks/dfnmesh/examples/flemisch_benchmark/fl_case4.json
+  cfg=tests/data/dfnmesh/examples/flemisch_benchmark/fl_case4.json
   echo "## Berre case 4, fl_case4.json (PreRefine 1, 52 fractures), whole run"
   out=$(measure "$exe" mesh "$cfg" --renumber-duplicates -o "$work/c4.msh" --binary --stats "$work/c4.json")
   tets=$(python3 -c "import json;print(json.load(open('$work/c4.json'))['counts']['tetrahedra'])")

@@ -6,8 +6,8 @@ include(Catch)
 add_library(dfnkit_test_main OBJECT main.cpp)
 target_link_libraries(dfnkit_test_main PUBLIC Catch2::Catch2)
 
-set(DFNKIT_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
-    "The team's shared/ folder (benchmark inputs used by some tests)")
+# Every input a test reads is in tests/data (tests/data/README.md: where each file comes from).
+set(DFNKIT_TEST_DATA "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # One test program per module (tests/test_<module>.cpp); every TEST_CASE becomes a ctest
 # test, so they run in parallel and fail one by one. RapidCheck properties print their seed
@@ -18,7 +18,7 @@ function(dfnkit_add_test module)
                                                rapidcheck_catch ${ARGN})
   target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_${module} PRIVATE
-    DFNKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DFNKIT_SHARED_DIR="${DFNKIT_SHARED_DIR}")
+    DFNKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DFNKIT_TEST_DATA="${DFNKIT_TEST_DATA}")
   target_compile_options(test_${module} PRIVATE -ffp-contract=off)
   catch_discover_tests(test_${module} TEST_PREFIX "${module}: "
                        PROPERTIES ENVIRONMENT "RC_PARAMS=max_success=500")

@@ -30,8 +30,8 @@ using Catch::Matchers::Contains;
 using Catch::Matchers::EndsWith;
 using Catch::Matchers::StartsWith;
 
-std::string shared(const std::string& relative) {
-  return std::string(DFNKIT_SHARED_DIR) + "/" + relative;
+std::string test_data(const std::string& relative) {
+  return std::string(DFNKIT_TEST_DATA) + "/" + relative;
 }
 std::string data(const std::string& name) {
   return std::string(DFNKIT_SOURCE_DIR) + "/tests/data/fracture_list/" + name;
@@ -164,8 +164,8 @@ TEST_CASE("json: the thesis' Appendix A example") {
   CHECK(f1.corners[3] == Point3{2.38388, 2.38388, 0.7});
 }
 
-TEST_CASE("json: every file of the original tool (benchmarks/dfnmesh) reads as it is") {
-  const std::string dir = shared("benchmarks/dfnmesh/examples/");
+TEST_CASE("json: every file of the original tool (tests/data/dfnmesh) reads as it is") {
+  const std::string dir = test_data("dfnmesh/examples/");
   SECTION("exampleOctagon.json: the Appendix A example") {
     const DfnConfig c = read_dfn_config(dir + "exampleOctagon.json");
     REQUIRE(c.fractures.fractures.size() == 2);
@@ -256,7 +256,7 @@ TEST_CASE("json: every file of the original tool (benchmarks/dfnmesh) reads as i
 }
 
 TEST_CASE("json: fl_case4's grid and fractures once its duplicate index is fixed") {
-  std::ifstream in(shared("benchmarks/dfnmesh/examples/flemisch_benchmark/fl_case4.json"));
+  std::ifstream in(test_data("dfnmesh/examples/flemisch_benchmark/fl_case4.json"));
   std::stringstream s;
   s << in.rdbuf();
   std::string text = s.str();
@@ -274,7 +274,7 @@ TEST_CASE("json: fl_case4's grid and fractures once its duplicate index is fixed
   CHECK(c.tol_dist == 5.0);
   REQUIRE(c.fractures.fractures.size() == 52);
   // The same polygons as the published CSV list.
-  const FractureList published = read_fractures(shared("benchmarks/berre2021/csv/case4.csv"));
+  const FractureList published = read_fractures(test_data("berre2021/csv/case4.csv"));
   for (const FractureSpec& f : c.fractures.fractures) {
     INFO("fracture " << f.index);
     REQUIRE(by_index(published, f.index));
@@ -286,9 +286,9 @@ TEST_CASE("json: the berre2021 list form equals the CSV files") {
   for (int n = 1; n <= 4; ++n) {
     INFO("case " << n);
     const FractureList j =
-        read_fractures(shared("benchmarks/berre2021/case" + std::to_string(n) + ".json"));
+        read_fractures(test_data("berre2021/case" + std::to_string(n) + ".json"));
     const FractureList c =
-        read_fractures(shared("benchmarks/berre2021/csv/case" + std::to_string(n) + ".csv"));
+        read_fractures(test_data("berre2021/csv/case" + std::to_string(n) + ".csv"));
     REQUIRE(j.fractures.size() == kCaseFractures[n - 1]);
     REQUIRE(j.fractures.size() == c.fractures.size());
     REQUIRE(j.domain);
@@ -358,7 +358,7 @@ TEST_CASE("csv: the berre2021 files") {
   for (int n = 1; n <= 4; ++n) {
     INFO("case " << n);
     const FractureList c =
-        read_fractures(shared("benchmarks/berre2021/csv/case" + std::to_string(n) + ".csv"));
+        read_fractures(test_data("berre2021/csv/case" + std::to_string(n) + ".csv"));
     REQUIRE(c.fractures.size() == kCaseFractures[n - 1]);
     CHECK(c.domain == domains[n - 1]);
     for (std::size_t k = 0; k < c.fractures.size(); ++k) {
@@ -368,10 +368,10 @@ TEST_CASE("csv: the berre2021 files") {
       CHECK(c.fractures[k].limit == FractureLimit::Truncated);
     }
   }
-  const FractureList c1 = read_fractures(shared("benchmarks/berre2021/csv/case1.csv"));
+  const FractureList c1 = read_fractures(test_data("berre2021/csv/case1.csv"));
   CHECK(c1.fractures[0].corners ==
         std::vector<Point3>{{0, 0, 80}, {100, 0, 20}, {100, 100, 20}, {0, 100, 80}});
-  const FractureList c4 = read_fractures(shared("benchmarks/berre2021/csv/case4.csv"));
+  const FractureList c4 = read_fractures(test_data("berre2021/csv/case4.csv"));
   CHECK(c4.fractures[0].corners[3] ==
         Point3{134.42835716196254, 99.99999999999991, 18.994906386025605});
   CHECK(c4.fractures[51].corners.size() == 21);
@@ -411,9 +411,9 @@ TEST_CASE("geo: the benchmark's .geo files give the same polygons as its CSV fil
   for (int n = 1; n <= 4; ++n) {
     INFO("case " << n);
     const FractureList g =
-        read_fractures(shared(std::string("benchmarks/berre2021/geo/") + kGeoFiles[n - 1]));
+        read_fractures(test_data(std::string("berre2021/geo/") + kGeoFiles[n - 1]));
     const FractureList c =
-        read_fractures(shared("benchmarks/berre2021/csv/case" + std::to_string(n) + ".csv"));
+        read_fractures(test_data("berre2021/csv/case" + std::to_string(n) + ".csv"));
     REQUIRE(g.fractures.size() == c.fractures.size());
     REQUIRE(g.domain);
     CHECK(g.domain == c.domain);
@@ -444,20 +444,20 @@ TEST_CASE("geo: cases 3 and 4 need the split-edge tolerance as exact removal alo
   FractureReadOptions exact_only;
   exact_only.geo_split_tolerance = 0;
   const auto e = parse_error_of(
-      [&] { read_fractures(shared("benchmarks/berre2021/geo/case4_mesh242k.geo"), exact_only); });
+      [&] { read_fractures(test_data("berre2021/geo/case4_mesh242k.geo"), exact_only); });
   REQUIRE(e);
   CHECK_THAT(e->message(), StartsWith("fracture "));
   const auto e3 = parse_error_of(
-      [&] { read_fractures(shared("benchmarks/berre2021/geo/case3_mesh30k.geo"), exact_only); });
+      [&] { read_fractures(test_data("berre2021/geo/case3_mesh30k.geo"), exact_only); });
   REQUIRE(e3);
   CHECK_THAT(e3->what(),
              Contains("case3_mesh30k.geo:427: fracture 4: corner 2 lies on the line through its "
                       "neighbours 1 and 3 in the polygon's plane"));
   CHECK_THAT(e3->what(), EndsWith("corner 2 is Point(51)"));
   // Cases 1 and 2 split their edges at exactly collinear points.
-  CHECK(read_fractures(shared("benchmarks/berre2021/geo/case1_mesh1k.geo"), exact_only)
+  CHECK(read_fractures(test_data("berre2021/geo/case1_mesh1k.geo"), exact_only)
             .fractures.size() == 1);
-  CHECK(read_fractures(shared("benchmarks/berre2021/geo/case2_mesh500.geo"), exact_only)
+  CHECK(read_fractures(test_data("berre2021/geo/case2_mesh500.geo"), exact_only)
             .fractures.size() == 9);
 }
 

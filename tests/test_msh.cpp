@@ -715,7 +715,7 @@ TEST_CASE("Gmsh's hybrid mesh has every 3D type, and one physical group wins in 
 }
 
 TEST_CASE("the flemisch benchmark's coarse meshes read as Gmsh reads them") {
-  const fs::path dir = fs::path(DFNKIT_SHARED_DIR) / "benchmarks" / "dfnmesh" / "examples" / "flemisch_benchmark";
+  const fs::path dir = fs::path(DFNKIT_TEST_DATA) / "dfnmesh" / "examples" / "flemisch_benchmark";
   int files = 0;
   for (const char* name : {"fl_case1.msh", "fl_case2.msh", "fl_case3.msh", "fl_case4_coarse.msh"}) {
     INFO(name);
@@ -733,8 +733,8 @@ TEST_CASE("the flemisch benchmark's coarse meshes read as Gmsh reads them") {
 }
 
 TEST_CASE("fl_case4's coarse mesh keeps its negative physical tags and names") {
-  const Mesh m = read_msh(std::string(DFNKIT_SHARED_DIR) +
-                          "/benchmarks/dfnmesh/examples/flemisch_benchmark/fl_case4_coarse.msh");
+  const Mesh m = read_msh(std::string(DFNKIT_TEST_DATA) +
+                          "/dfnmesh/examples/flemisch_benchmark/fl_case4_coarse.msh");
   CHECK(m.node_count() == 55);
   CHECK(m.cell_count() == 224);
   const std::vector<PhysicalGroup> groups = {{2, -3, "outlet"}, {2, -2, "inlet"}, {2, -1, "NoFlux"}, {3, 4, "rock"}};

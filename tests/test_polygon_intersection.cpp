@@ -954,7 +954,7 @@ struct Network {
 };
 
 Network load_case(int n) {
-  const std::string dir = std::string(DFNKIT_SHARED_DIR) + "/benchmarks/berre2021/";
+  const std::string dir = std::string(DFNKIT_TEST_DATA) + "/berre2021/";
   const dfn::test::CsvNetwork csv = dfn::test::read_csv_polygons(dir + "csv/case" + std::to_string(n) + ".csv");
   Network net;
   for (std::size_t f = 0; f < csv.fractures.size(); ++f) {

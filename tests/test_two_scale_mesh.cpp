@@ -220,7 +220,7 @@ struct BerreRun {
 };
 BerreRun berre(const std::string& csv, Point3 lo, Point3 hi, std::array<int, 3> cells) {
   const io::Mesh coarse = box(io::CellType::Hexahedron, cells[0], cells[1], cells[2], lo, hi);
-  io::FractureList list = io::read_fractures(std::string(DFNKIT_SHARED_DIR) + "/benchmarks/berre2021/csv/" + csv);
+  io::FractureList list = io::read_fractures(std::string(DFNKIT_TEST_DATA) + "/berre2021/csv/" + csv);
   for (auto& f : list.fractures) f.limit = io::FractureLimit::Extended;
   const auto r = build_two_scale_mesh(coarse, list);
   BerreRun b;

@@ -469,7 +469,7 @@ TEST_CASE("node tags are extended above the largest input tag", "[uniform_refine
 }
 
 TEST_CASE("benchmark coarse meshes refined once", "[uniform_refinement]") {
-  const std::string dir = std::string(DFNKIT_SHARED_DIR) + "/benchmarks/dfnmesh/examples/flemisch_benchmark/";
+  const std::string dir = std::string(DFNKIT_TEST_DATA) + "/dfnmesh/examples/flemisch_benchmark/";
   for (const char* name : {"fl_case1.msh", "fl_case2.msh", "fl_case3.msh", "fl_case4_coarse.msh"}) {
     INFO(name);
     const Mesh coarse = read_msh(dir + name);
@@ -493,7 +493,7 @@ TEST_CASE("benchmark coarse meshes refined once", "[uniform_refinement]") {
 
 TEST_CASE("fl_case1: volume and boundary groups are named", "[coarse_mesh]") {
   const Mesh coarse =
-      read_msh(std::string(DFNKIT_SHARED_DIR) + "/benchmarks/dfnmesh/examples/flemisch_benchmark/fl_case1.msh");
+      read_msh(std::string(DFNKIT_TEST_DATA) + "/dfnmesh/examples/flemisch_benchmark/fl_case1.msh");
   const CoarseMesh cm = prepare_coarse_mesh(coarse);
   CHECK(cm.volume_cells.size() == count_types(coarse, 3)[CellType::Hexahedron]);
   std::set<std::string> vnames, bnames;

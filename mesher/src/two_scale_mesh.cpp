@@ -1,4 +1,4 @@
-// Thesis Algorithm 3.7.1 (Create Multi-scale DFN Mesh) and the output groups of DESIGN.md 4.
+// Thesis Algorithm 3.7.1 (Create Multi-scale DFN Mesh) and the output groups of docs/mesher.md.
 #include "dfnkit/mesher/two_scale_mesh.h"
 
 #include <algorithm>
@@ -554,7 +554,7 @@ TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureLi
   }
   st.seconds_volumes = seconds_since(t0);
 
-  // --- output groups (DESIGN.md 4) -------------------------------------------------------
+  // --- output groups (docs/mesher.md, output groups) -------------------------------------------------------
   t0 = Clock::now();
   progress("output");
   const bool dfnmesh = options.names == OutputNames::Dfnmesh;

@@ -31,6 +31,6 @@ for fmt in gmsh22 gmsh; do
       "$out/meshio_${fmt}_${mode}.msh" $fmt $mode
   done
 done
-cp "$here/../../../../shared/benchmarks/dfnmesh/examples/flemisch_benchmark/fl_case4_coarse.msh" \
+cp "$here/../dfnmesh/examples/flemisch_benchmark/fl_case4_coarse.msh" \
   "$out/fl_case4_coarse.msh"
 chmod 644 "$out"/*.msh

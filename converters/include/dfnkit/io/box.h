@@ -1,7 +1,7 @@
 #pragma once
 /// \file box.h
 /// The box generator: conforming coarse meshes of an axis-aligned box made of hexahedra,
-/// tetrahedra, prisms or pyramids, numbered as DESIGN.md section 4 says, and the mapping of
+/// tetrahedra, prisms or pyramids, numbered as docs/mesher.md, output groups says, and the mapping of
 /// the thesis' JSON `PZGenGrid` block (Appendix A) onto it.
 ///
 /// Layout of a generated mesh (NX, NY, NZ = spec.cells; m = box_cells_per_hexahedron(type)):
@@ -30,7 +30,7 @@
 ///     l is the face on side (xmin, xmax, ymin, ymax, zmin, zmax)[l] of the cell.
 /// - **Cell data of the 3D cells.** Physical tag kBoxMatrixTag (group (3, 1, "matrix")),
 ///   `cell_coarse_id` = the cell's own index (a coarse mesh is its own coarse mesh) and
-///   elementary entity tag = coarse id + 1 (DESIGN.md: entity = coarse id + 1).
+///   elementary entity tag = coarse id + 1 (docs/mesher.md: entity = coarse id + 1).
 /// - **Boundary faces** (when spec.boundary_faces) follow all 3D cells: side by side in
 ///   BoxSide order; within a side, by the cell they bound, row-major over the two other axes
 ///   in increasing axis order (x side: j + NY*k; y side: i + NX*k; z side: i + NX*j); a split
@@ -52,7 +52,7 @@
 
 namespace dfn::io {
 
-/// Physical tag of the 3D cells of a generated box (DESIGN.md: `matrix`, tag 1).
+/// Physical tag of the 3D cells of a generated box (docs/mesher.md: `matrix`, tag 1).
 constexpr int kBoxMatrixTag = 1;
 
 /// Most 3D cells a generated box may have (10^8: about 6 GB as a Mesh of tetrahedra). Larger

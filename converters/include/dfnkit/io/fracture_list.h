@@ -97,7 +97,7 @@ struct FractureReadOptions {
   bool renumber_duplicate_indices = false;
 };
 
-/// Material id of fracture `index` when the file gives none: 100 + index (DESIGN.md 4).
+/// Material id of fracture `index` when the file gives none: 100 + index (docs/mesher.md, output groups).
 int default_material_id(int index);
 
 /// The format of a path by its extension (.json, .csv, .geo; case-insensitive), or nullopt.

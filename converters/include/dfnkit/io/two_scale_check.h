@@ -1,6 +1,6 @@
 #pragma once
 /// \file two_scale_check.h
-/// Verification of a two-scale mesh (DESIGN.md section 4): the fine tetrahedral mesh, its
+/// Verification of a two-scale mesh (docs/mesher.md, output groups): the fine tetrahedral mesh, its
 /// coarse ids, and its lower-dimensional groups (fracture surfaces, fracture boundaries,
 /// fracture intersections, the coarse skeleton and the domain boundary), optionally against the
 /// coarse mesh it refines and the fracture list it was made from. `dfnconvert check MESH
@@ -40,7 +40,7 @@
 
 namespace dfn::io {
 
-/// Which names the groups carry (DESIGN.md section 4).
+/// Which names the groups carry (docs/mesher.md, output groups).
 enum class GroupNames : std::uint8_t {
   Dfnkit,   ///< fracture_<i>, fracture_<i>_boundary, intersection_<i>_<j>, coarse_skeleton
   Dfnmesh,  ///< Fracture<i>, BCfrac<i>, fracIntersection_<i>_<j>, coarse_skeleton

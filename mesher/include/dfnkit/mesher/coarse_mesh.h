@@ -1,7 +1,7 @@
 #pragma once
 /// \file coarse_mesh.h
 /// The mesher's input: a coarse volume mesh checked once at the boundary, so that the
-/// mesher's steps may assume it (DESIGN.md section 1: hexahedra, tetrahedra, prisms,
+/// mesher's steps may assume it (hexahedra, tetrahedra, prisms,
 /// pyramids, conforming). Every geometric decision is exact (orient3d).
 
 #include <cstddef>
@@ -18,7 +18,7 @@ struct CoarseMesh {
   /// The input mesh, unchanged.
   io::Mesh mesh;
   /// Indices (into mesh cells) of the 3D cells, in mesh order: coarse element e is cell
-  /// volume_cells[e] (DESIGN.md: 3D cells numbered first to last; entity tag = e + 1).
+  /// volume_cells[e] (docs/mesher.md: 3D cells numbered first to last; entity tag = e + 1).
   std::vector<std::int64_t> volume_cells;
   /// Indices of the 2D cells, in mesh order; each is a face of at least one 3D cell (the
   /// domain boundary or an interface the input names).

@@ -20,7 +20,7 @@
 ///   polyhedron. Its shell may list faces that have since been refined: their youngest
 ///   descendants, with the same orientation, are the actual shell.
 ///
-/// Node coordinates are set once and never move (thesis 3.1, DESIGN.md section 3).
+/// Node coordinates are set once and never move (thesis 3.1, docs/kernel.md, exactness policy).
 
 #include <array>
 #include <cstdint>

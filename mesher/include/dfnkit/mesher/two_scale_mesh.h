@@ -1,7 +1,7 @@
 #pragma once
 /// \file two_scale_mesh.h
 /// Thesis Algorithm 3.7.1 end to end: a coarse mesh and a fracture list in, a conforming
-/// two-scale tetrahedral mesh with the groups of DESIGN.md section 4 out.
+/// two-scale tetrahedral mesh with the groups of docs/mesher.md, output groups out.
 ///
 /// Steps and where they live: skeleton and polyhedra (skeleton_mesh.h), each fracture
 /// inserted (fracture_insertion.h), fracture-fracture intersections (here), the volume
@@ -19,7 +19,7 @@
 
 namespace dfn::mesher {
 
-/// Group names written: dfnkit's (DESIGN.md) or the original tool's, for its consumers.
+/// Group names written: dfnkit's (docs/mesher.md) or the original tool's, for its consumers.
 enum class OutputNames { Dfnkit, Dfnmesh };
 
 /// Default of TwoScaleOptions::min_dihedral, radians.

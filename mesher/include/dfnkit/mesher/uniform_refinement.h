@@ -60,7 +60,7 @@ int uniform_children_count(io::CellType t);
 ///   Children inherit the physical tag. physical_groups are copied.
 /// - **The refined level counts as coarse**: the refined 3D cells ARE the coarse elements
 ///   of the mesher. 3D cell number e (0-based, counting only 3D cells, first to last) gets
-///   cell_coarse_id = e and elementary entity tag e + 1 (DESIGN.md: entity = coarse id + 1).
+///   cell_coarse_id = e and elementary entity tag e + 1 (docs/mesher.md: entity = coarse id + 1).
 ///   Lower-dimensional cells get cell_coarse_id -1 and keep their parent's entity tag.
 /// - Lower-dimensional cells (boundary faces, lines, points) are split with the same shared
 ///   nodes as the volumes, so a boundary group covers exactly the refined faces it covered
