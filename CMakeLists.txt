@@ -25,8 +25,10 @@ find_package(CGAL 5.5 REQUIRED)
 
 include(GNUInstallDirs)
 add_subdirectory(kernel)
+add_subdirectory(mesh)
 add_subdirectory(converters)
 add_subdirectory(mesher)
+add_subdirectory(apps)
 if(DFNKIT_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
@@ -42,7 +44,8 @@ if(DFNKIT_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# The exported package: find_package(dfnkit) gives dfnkit::kernel.
+# The exported package: find_package(dfnkit) gives dfnkit::kernel, dfnkit::mesh and
+# dfnkit::converters.
 include(CMakePackageConfigHelpers)
 install(EXPORT dfnkitTargets NAMESPACE dfnkit:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dfnkit)
 configure_package_config_file(cmake/dfnkitConfig.cmake.in

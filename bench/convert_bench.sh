@@ -31,7 +31,7 @@ if [[ -z ${SKIP_BUILD:-} ]]; then
     -DDFNKIT_BUILD_EXAMPLES=OFF >/dev/null
   cmake --build "$build" --target dfnconvert make_box_msh -j1 >/dev/null
 fi
-dfnconvert=$build/converters/dfnconvert
+dfnconvert=$build/apps/dfnconvert/dfnconvert
 make_box=$build/bench/make_box_msh
 for tool in "$dfnconvert" "$make_box"; do
   [[ -x $tool ]] || { echo "convert_bench.sh: $tool not built" >&2; exit 1; }

@@ -17,7 +17,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 what=${1:-all}
 repeat=${2:-3}
-exe=./build/release/converters/dfnconvert
+exe=./build/release/apps/dfnconvert/dfnconvert
 [ -x "$exe" ] || { echo "build dfnconvert first (release preset)"; exit 2; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

@@ -4,7 +4,6 @@
 add_subdirectory(tetgen)
 
 set(_dfnkit_mesher_sources
-  src/topology.cpp
   src/skeleton_mesh.cpp
   src/fracture_insertion.cpp
   src/small_fracture.cpp
@@ -17,6 +16,6 @@ add_library(dfnkit::mesher ALIAS dfnkit_mesher)
 set_target_properties(dfnkit_mesher PROPERTIES EXPORT_NAME mesher POSITION_INDEPENDENT_CODE ON)
 target_include_directories(dfnkit_mesher PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(dfnkit_mesher PUBLIC dfnkit::kernel dfnkit::converters
+target_link_libraries(dfnkit_mesher PUBLIC dfnkit::kernel dfnkit::mesh
                                     PRIVATE dfnkit::tetgen_adapter)
 target_compile_options(dfnkit_mesher PRIVATE -Wall -Wextra)

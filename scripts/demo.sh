@@ -8,7 +8,7 @@ bash scripts/install-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release --target dfnconvert
 mkdir -p out
-./build/release/converters/dfnconvert mesh examples/appendix_a.json -o out/appendix_a.msh \
+./build/release/apps/dfnconvert/dfnconvert mesh examples/appendix_a.json -o out/appendix_a.msh \
     --stats out/appendix_a_stats.json
-./build/release/converters/dfnconvert check out/appendix_a.msh --fractures examples/appendix_a.json
+./build/release/apps/dfnconvert/dfnconvert check out/appendix_a.msh --fractures examples/appendix_a.json
 echo "demo: wrote out/appendix_a.msh and out/appendix_a_stats.json"

@@ -29,6 +29,11 @@ foreach(module orient plane_classifier fracture_polygon point_in_polygon segment
   dfnkit_add_test(${module})
 endforeach()
 
+# The mesh model.
+foreach(module cell_type sides group_names)
+  dfnkit_add_test(${module} dfnkit::mesh)
+endforeach()
+
 # Converters. Tests that cross-check with independent readers run Debian's python3 (meshio,
 # gmsh): DFNKIT_PYTHON, not whatever python3 comes first on PATH.
 find_program(DFNKIT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
@@ -61,9 +66,9 @@ endif()
 if(TARGET dfnkit_tetgen_adapter AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_tetgen_adapter.cpp)
   dfnkit_add_test(tetgen_adapter dfnkit::tetgen_adapter)
 endif()
-foreach(module topology skeleton_mesh polyhedra uniform_refinement tetrahedral_split
+foreach(module skeleton_mesh polyhedra uniform_refinement tetrahedral_split
                fracture_insertion volume_mesh two_scale_mesh)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${module}.cpp)
-    dfnkit_add_test(${module} dfnkit::mesher)
+    dfnkit_add_test(${module} dfnkit::mesher dfnkit::converters)
   endif()
 endforeach()

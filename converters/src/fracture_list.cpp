@@ -37,7 +37,7 @@ namespace dfn::io {
 
 namespace {
 
-constexpr int kMaxIndex = 999999999;
+constexpr int kMaxIndex = kMaxFractureIndex;
 
 std::string lower(std::string_view s) {
   std::string out(s);
@@ -173,9 +173,9 @@ void validate_fracture(FractureSpec& f, const std::vector<int>& corner_lines,
     follow_subsequence(before, origin, corners);
   }
   try {
-    const dfn::kernel::FracturePolygon polygon(
+    // Kept with the fracture: the mesher uses this polygon, validated with the user's tolerance.
+    f.polygon = std::make_shared<const dfn::kernel::FracturePolygon>(
         corners, dfn::kernel::PolygonOptions{options.planarity_tolerance});
-    (void)polygon;
   } catch (const dfn::kernel::PolygonError& e) {
     std::string what = e.what();
     const std::string prefix = "fracture polygon: ";
@@ -248,35 +248,6 @@ std::string read_whole_file(const std::string& path, const char* what) {
 }
 
 }  // namespace
-
-const char* to_string(FractureLimit limit) {
-  switch (limit) {
-    case FractureLimit::Recovered:
-      return "recovered";
-    case FractureLimit::Extended:
-      return "extended";
-    case FractureLimit::Truncated:
-      return "truncated";
-  }
-  return "?";
-}
-
-std::optional<FractureLimit> parse_fracture_limit(std::string_view text) {
-  std::string s = lower(text);
-  if (s.size() > 1 && s[0] == 'e') {
-    const std::string rest = s.substr(1);
-    if (rest == "recovered" || rest == "extended" || rest == "truncated") s = rest;
-  }
-  if (s == "recovered") return FractureLimit::Recovered;
-  if (s == "extended") return FractureLimit::Extended;
-  if (s == "truncated") return FractureLimit::Truncated;
-  return std::nullopt;
-}
-
-int default_material_id(int index) {
-  DFN_PRECONDITION(index >= 0 && index <= kMaxIndex, "fracture index in range");
-  return 100 + index;
-}
 
 std::optional<FractureFormat> fracture_format_from_path(const std::string& path) {
   const std::string ext = lower(std::filesystem::path(path).extension().string());

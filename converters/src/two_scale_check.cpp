@@ -22,7 +22,6 @@
 
 namespace dfn::io {
 
-const char* to_string(GroupNames n) { return n == GroupNames::Dfnmesh ? "dfnmesh" : "dfnkit"; }
 
 bool FractureSurfaceReport::ok() const {
   return non_triangles == 0 && not_tet_faces == 0 && duplicate_triangles == 0 && nonmanifold_edges == 0 &&
@@ -426,58 +425,6 @@ CoarseMesh prepare_coarse(const Mesh& coarse, TwoScaleCheckReport& r, Problems& 
                       "each one's outward-bulging diagonal (the cell's convex hull there), boundary faces may "
                       "lie on either diagonal's triangles, and volume mismatches there are notes");
   return cm;
-}
-
-// A recognised group name.
-struct GroupKind {
-  enum Kind { Other, Surface, Boundary, Intersection, Skeleton } kind = Other;
-  int i = -1, j = -1;
-};
-
-std::optional<int> parse_index(std::string_view s) {
-  if (s.empty() || s.size() > 9) return std::nullopt;
-  int v = 0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return std::nullopt;
-  return v;
-}
-
-GroupKind classify_group(std::string_view name, GroupNames scheme) {
-  GroupKind g;
-  if (name == "coarse_skeleton") {
-    g.kind = GroupKind::Skeleton;
-    return g;
-  }
-  const auto starts = [&](std::string_view p) { return name.substr(0, p.size()) == p; };
-  const auto ends = [&](std::string_view p) { return name.size() >= p.size() && name.substr(name.size() - p.size()) == p; };
-  const auto pair = [&](std::string_view rest) {
-    const std::size_t u = rest.find('_');
-    if (u == std::string_view::npos) return false;
-    const auto a = parse_index(rest.substr(0, u)), b = parse_index(rest.substr(u + 1));
-    if (!a || !b) return false;
-    g.kind = GroupKind::Intersection;
-    g.i = std::min(*a, *b);
-    g.j = std::max(*a, *b);
-    return true;
-  };
-  if (scheme == GroupNames::Dfnkit) {
-    if (starts("fracture_") && name.size() > 18 && ends("_boundary")) {
-      if (auto i = parse_index(name.substr(9, name.size() - 9 - 9))) return {GroupKind::Boundary, *i, -1};
-    } else if (starts("fracture_")) {
-      if (auto i = parse_index(name.substr(9))) return {GroupKind::Surface, *i, -1};
-    } else if (starts("intersection_") && pair(name.substr(13))) {
-      return g;
-    }
-  } else {
-    if (starts("Fracture")) {
-      if (auto i = parse_index(name.substr(8))) return {GroupKind::Surface, *i, -1};
-    } else if (starts("BCfrac")) {
-      if (auto i = parse_index(name.substr(6))) return {GroupKind::Boundary, *i, -1};
-    } else if (starts("fracIntersection_") && pair(name.substr(17))) {
-      return g;
-    }
-  }
-  return GroupKind{};
 }
 
 // Union-find for counting the pieces of an edge set.
@@ -955,8 +902,7 @@ TwoScaleCheckReport check_two_scale_mesh(const Mesh& fine, const TwoScaleCheckOp
   }
   for (std::size_t f = 0; f < r.fractures.size(); ++f) {
     FractureSurfaceReport& fr = r.fractures[f];
-    const std::string bname = options.names == GroupNames::Dfnkit ? "fracture_" + std::to_string(fr.index) + "_boundary"
-                                                                  : "BCfrac" + std::to_string(fr.index);
+    const std::string bname = fracture_boundary_name(fr.index, options.names);
     const auto& want = boundary_edge_sets[f];
     const auto& have = listed_boundary[f];
     std::vector<Edge> missing, extra;

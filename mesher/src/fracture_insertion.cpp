@@ -176,7 +176,7 @@ std::vector<Index> select_intersected_polyhedra(const SkeletonMesh& m, const Fra
       c = m.next_card(c);
     } while (c != first);
   }
-  if (f.limit != io::FractureLimit::Truncated) {
+  if (f.limit != FractureLimit::Truncated) {
     // Polyhedra that the polygon enters through a face without crossing any of their ribs
     // (near its corners): a polygon edge crosses one of their faces. Only faces with a
     // straddling rib can meet the polygon's edges, which lie in its plane.
@@ -203,7 +203,7 @@ std::vector<Index> select_intersected_polyhedra(const SkeletonMesh& m, const Fra
     }
   }
   std::sort(candidates.begin(), candidates.end());
-  if (f.limit != io::FractureLimit::Truncated) return candidates;  // extended, and recovered before recovery
+  if (f.limit != FractureLimit::Truncated) return candidates;  // extended, and recovered before recovery
   std::vector<Index> kept;
   std::vector<OrientedFace> tmp;
   for (Index p : candidates)
@@ -1354,7 +1354,7 @@ void insert_fracture(SkeletonMesh& m, Fracture& f, const InsertionOptions& optio
   Retry retry;
   mesh_cut(m, f, s, cut, options, {}, options.min_dihedral >= 0 ? &retry : nullptr);
   if (!retry.polyhedra.empty()) retry_in_tetrahedra(m, f, retry, options);
-  if (f.limit == io::FractureLimit::Recovered) recover_boundaries(m, f, s, options);
+  if (f.limit == FractureLimit::Recovered) recover_boundaries(m, f, s, options);
   // A face incorporated from both of its sides is listed twice (the surface faces are all
   // youngest here).
   std::sort(f.surface.begin(), f.surface.end());

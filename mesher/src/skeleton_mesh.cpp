@@ -100,7 +100,7 @@ std::pair<std::uint64_t, std::uint64_t> face_key(const Index* g, int n) {
 
 }  // namespace
 
-SkeletonMesh SkeletonMesh::from_coarse_mesh(const io::Mesh& mesh) {
+SkeletonMesh SkeletonMesh::from_coarse_mesh(const Mesh& mesh) {
   SkeletonMesh sk;
   if (mesh.nodes.size() >= std::size_t(INT32_MAX / 2))
     input_error("coarse mesh: too many nodes for 32-bit indices");
@@ -108,8 +108,8 @@ SkeletonMesh SkeletonMesh::from_coarse_mesh(const io::Mesh& mesh) {
 
   std::size_t edge_sides = 0, face_sides = 0, volumes = 0;
   for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
-    if (io::cell_dimension(mesh.cell_types[c]) != 3) continue;
-    Topology t = topology_of(mesh.cell_types[c]);
+    if (cell_dimension(mesh.cell_types[c]) != 3) continue;
+    CellType t = mesh.cell_types[c];
     edge_sides += side_count(t, 1);
     face_sides += side_count(t, 2);
     ++volumes;
@@ -122,8 +122,8 @@ SkeletonMesh SkeletonMesh::from_coarse_mesh(const io::Mesh& mesh) {
   std::vector<Index> rib_offset(mesh.nodes.size() + 1, 0), rib_other;
   {
     for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
-      if (io::cell_dimension(mesh.cell_types[c]) != 3) continue;
-      const Topology t = topology_of(mesh.cell_types[c]);
+      if (cell_dimension(mesh.cell_types[c]) != 3) continue;
+      const CellType t = mesh.cell_types[c];
       const std::int64_t* cn = mesh.cell(c);
       for (int s = first_side(t, 1); s < first_side(t, 2); ++s) {
         auto cs = side_corners(t, s);
@@ -134,8 +134,8 @@ SkeletonMesh SkeletonMesh::from_coarse_mesh(const io::Mesh& mesh) {
     rib_other.resize(rib_offset.back());
     std::vector<Index> fill(rib_offset.begin(), rib_offset.end() - 1);
     for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
-      if (io::cell_dimension(mesh.cell_types[c]) != 3) continue;
-      const Topology t = topology_of(mesh.cell_types[c]);
+      if (cell_dimension(mesh.cell_types[c]) != 3) continue;
+      const CellType t = mesh.cell_types[c];
       const std::int64_t* cn = mesh.cell(c);
       for (int s = first_side(t, 1); s < first_side(t, 2); ++s) {
         auto cs = side_corners(t, s);
@@ -172,13 +172,13 @@ SkeletonMesh SkeletonMesh::from_coarse_mesh(const io::Mesh& mesh) {
   shell_side.reserve(face_sides);
 
   for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
-    if (io::cell_dimension(mesh.cell_types[c]) != 3) continue;
+    if (cell_dimension(mesh.cell_types[c]) != 3) continue;
     const Index ci = Index(sk.coarse_.size());
     CoarseElement el;
-    el.topology = topology_of(mesh.cell_types[c]);
+    el.topology = mesh.cell_types[c];
     el.physical = mesh.cell_physical[c];
     const std::int64_t* cn = mesh.cell(c);
-    const int nc = corner_count(el.topology);
+    const int nc = cell_node_count(el.topology);
     for (int k = 0; k < nc; ++k) el.nodes[k] = Index(cn[k]);
     // The cell's ribs by local edge side, so its faces find them without hashing again.
     Index cell_rib[27];
@@ -198,7 +198,7 @@ SkeletonMesh SkeletonMesh::from_coarse_mesh(const io::Mesh& mesh) {
       bool same_direction = true;
       if (inserted) {
         Face fc;
-        fc.topology = n == 3 ? Topology::Triangle : Topology::Quadrilateral;
+        fc.topology = n == 3 ? CellType::Triangle : CellType::Quadrangle;
         fc.coarse_face = f;
         for (int k = 0; k < n; ++k) {
           fc.nodes[k] = g[k];
@@ -249,7 +249,7 @@ SkeletonMesh SkeletonMesh::from_coarse_mesh(const io::Mesh& mesh) {
   }
   // Boundary groups from the 2D cells.
   for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
-    if (io::cell_dimension(mesh.cell_types[c]) != 2) continue;
+    if (cell_dimension(mesh.cell_types[c]) != 2) continue;
     const std::int64_t* cn = mesh.cell(c);
     const int n = mesh.cell_size(c);
     Index g[4];
@@ -280,13 +280,13 @@ SkeletonMesh SkeletonMesh::from_coarse_mesh(const io::Mesh& mesh) {
   // Coarse elements around each node.
   sk.node_coarse_offsets_.assign(sk.nodes_.size() + 1, 0);
   for (const CoarseElement& el : sk.coarse_)
-    for (int k = 0; k < corner_count(el.topology); ++k) ++sk.node_coarse_offsets_[el.nodes[k] + 1];
+    for (int k = 0; k < cell_node_count(el.topology); ++k) ++sk.node_coarse_offsets_[el.nodes[k] + 1];
   for (std::size_t i = 0; i < sk.nodes_.size(); ++i) sk.node_coarse_offsets_[i + 1] += sk.node_coarse_offsets_[i];
   sk.node_coarse_.resize(sk.node_coarse_offsets_.back());
   std::vector<Index> fill(sk.node_coarse_offsets_.begin(), sk.node_coarse_offsets_.end() - 1);
   for (Index c = 0; c < Index(sk.coarse_.size()); ++c) {
     const CoarseElement& el = sk.coarse_[c];
-    for (int k = 0; k < corner_count(el.topology); ++k) sk.node_coarse_[fill[el.nodes[k]]++] = c;
+    for (int k = 0; k < cell_node_count(el.topology); ++k) sk.node_coarse_[fill[el.nodes[k]]++] = c;
   }
   return sk;
 }
@@ -512,7 +512,7 @@ Index SkeletonMesh::refine_face(Index f, std::span<const FaceChild> children) {
     DFN_PRECONDITION(ch.count == 3 || ch.count == 4, "children are triangles or quadrilaterals");
     Face fc;
     const Face& father = faces_[f];
-    fc.topology = ch.count == 3 ? Topology::Triangle : Topology::Quadrilateral;
+    fc.topology = ch.count == 3 ? CellType::Triangle : CellType::Quadrangle;
     fc.father = f;
     fc.polyhedra = father.polyhedra;
     fc.coarse_face = father.coarse_face;
@@ -560,7 +560,7 @@ Index SkeletonMesh::add_face(const FaceChild& corners, std::span<const Index> ex
   DFN_PRECONDITION(corners.count == 3 || corners.count == 4, "faces are triangles or quadrilaterals");
   DFN_PRECONDITION(int(existing.size()) == corners.count, "one rib entry per edge");
   Face fc;
-  fc.topology = corners.count == 3 ? Topology::Triangle : Topology::Quadrilateral;
+  fc.topology = corners.count == 3 ? CellType::Triangle : CellType::Quadrangle;
   for (int k = 0; k < corners.count; ++k) {
     const Index a = corners.nodes[k], b = corners.nodes[(k + 1) % corners.count];
     Index r = existing[k];

@@ -161,7 +161,7 @@ std::vector<Index> small_fracture_polyhedra(const SkeletonMesh& m, Fracture& f, 
                                             const std::function<bool(const Face&)>& edge_crosses_face) {
   f.no_rib_crossing = true;
   const std::string name = "fracture " + std::to_string(f.index);
-  if (f.limit == io::FractureLimit::Truncated) {
+  if (f.limit == FractureLimit::Truncated) {
     // Truncation keeps the polyhedra whose cross-section the polygon covers; a polygon that
     // crosses no rib covers none.
     f.warnings.push_back(name +

@@ -9,22 +9,11 @@
 
 namespace dfn::mesher {
 
-using io::CellType;
 using kernel::InputError;
 using kernel::Point3;
 using kernel::Sign;
 
 namespace {
-
-// Faces in Gmsh numbering, outward; the same lists as io::check_mesh's.
-constexpr CellFace kTetFaces[4] = {{3, {0, 2, 1, 0}}, {3, {0, 1, 3, 0}}, {3, {0, 3, 2, 0}},
-                                   {3, {1, 2, 3, 0}}};
-constexpr CellFace kHexFaces[6] = {{4, {0, 3, 2, 1}}, {4, {0, 1, 5, 4}}, {4, {0, 4, 7, 3}},
-                                   {4, {1, 2, 6, 5}}, {4, {2, 3, 7, 6}}, {4, {4, 5, 6, 7}}};
-constexpr CellFace kPrismFaces[5] = {{3, {0, 2, 1, 0}}, {3, {3, 4, 5, 0}}, {4, {0, 1, 4, 3}},
-                                     {4, {0, 3, 5, 2}}, {4, {1, 2, 5, 4}}};
-constexpr CellFace kPyramidFaces[5] = {{4, {0, 3, 2, 1}}, {3, {0, 1, 4, 0}}, {3, {1, 2, 4, 0}},
-                                       {3, {2, 3, 4, 0}}, {3, {3, 0, 4, 0}}};
 
 // The split tables. GENERATED — do not edit by hand: the test "tables: an exhaustive search
 // re-derives every split table" in tests/test_tetrahedral_split.cpp prints them on mismatch.
@@ -130,7 +119,7 @@ bool is_split_type(CellType t) {
 
 // "hexahedron with nodes 4 8 ..." for messages.
 std::string describe_cell(CellType type, std::span<const std::int64_t> ids) {
-  std::string s = std::string(io::to_string(type)) + " with nodes";
+  std::string s = std::string(to_string(type)) + " with nodes";
   for (std::int64_t id : ids) s += ' ' + std::to_string(id);
   return s;
 }
@@ -167,13 +156,27 @@ QuadDiagonal quad_diagonal(const std::array<std::int64_t, 4>& g) {
 }
 
 std::span<const CellFace> cell_faces(CellType type) {
-  switch (type) {
-    case CellType::Tetrahedron: return kTetFaces;
-    case CellType::Hexahedron: return kHexFaces;
-    case CellType::Prism: return kPrismFaces;
-    case CellType::Pyramid: return kPyramidFaces;
-    default: return {};
-  }
+  // The model's outward faces (cell_type.h), in this header's compact form, made once.
+  struct Faces {
+    std::array<std::array<CellFace, 6>, kCellTypeCount> face{};
+    std::array<std::size_t, kCellTypeCount> count{};
+  };
+  static const Faces all = [] {
+    Faces f;
+    for (CellType t : {CellType::Tetrahedron, CellType::Hexahedron, CellType::Prism, CellType::Pyramid}) {
+      const FaceTable& ft = outward_faces(t);
+      const std::size_t i = std::size_t(t);
+      f.count[i] = std::size_t(ft.count);
+      for (int k = 0; k < ft.count; ++k) {
+        CellFace& cf = f.face[i][std::size_t(k)];
+        cf.size = std::uint8_t(ft.size(k));
+        for (int j = 0; j < cf.size; ++j) cf.corners[std::size_t(j)] = std::uint8_t(ft.nodes[k][j]);
+      }
+    }
+    return f;
+  }();
+  const std::size_t i = std::size_t(type);
+  return {all.face[i].data(), all.count[i]};
 }
 
 std::span<const SplitPattern> split_patterns(CellType type) {
@@ -187,9 +190,9 @@ std::span<const SplitPattern> split_patterns(CellType type) {
 }
 
 int split_configuration(CellType type, std::span<const std::int64_t> ids) {
-  if (is_split_type(type) && int(ids.size()) != io::cell_node_count(type))
-    throw InputError(std::string("split configuration: a ") + io::to_string(type) + " has " +
-                     std::to_string(io::cell_node_count(type)) + " nodes, got " +
+  if (is_split_type(type) && int(ids.size()) != cell_node_count(type))
+    throw InputError(std::string("split configuration: a ") + to_string(type) + " has " +
+                     std::to_string(cell_node_count(type)) + " nodes, got " +
                      std::to_string(ids.size()) + " ids");
   int config = 0, q = 0;
   for (const CellFace& f : cell_faces(type)) {
@@ -205,10 +208,10 @@ int split_configuration(CellType type, std::span<const std::int64_t> ids) {
 void split_cell_into_tetrahedra(CellType type, std::span<const std::int64_t> global_ids,
                                 std::span<const Point3> corners, TetSplitOutput& out) {
   if (!is_split_type(type))
-    throw InputError(std::string("cannot split a ") + io::to_string(type) + " into tetrahedra");
-  const int n = io::cell_node_count(type);
+    throw InputError(std::string("cannot split a ") + to_string(type) + " into tetrahedra");
+  const int n = cell_node_count(type);
   if (int(global_ids.size()) != n || int(corners.size()) != n)
-    throw InputError(std::string("split into tetrahedra: a ") + io::to_string(type) + " has " +
+    throw InputError(std::string("split into tetrahedra: a ") + to_string(type) + " has " +
                      std::to_string(n) + " nodes, got " + std::to_string(global_ids.size()) +
                      " ids and " + std::to_string(corners.size()) + " corners");
   out.tet_count = 0;
@@ -264,8 +267,8 @@ void split_cell_into_tetrahedra(CellType type, std::span<const std::int64_t> glo
                    "around its centre");
 }
 
-io::Mesh split_mesh_into_tetrahedra(const io::Mesh& mesh) {
-  io::Mesh out;
+Mesh split_mesh_into_tetrahedra(const Mesh& mesh) {
+  Mesh out;
   out.nodes = mesh.nodes;
   out.node_tags = mesh.node_tags;
   out.physical_groups = mesh.physical_groups;
@@ -278,8 +281,8 @@ io::Mesh split_mesh_into_tetrahedra(const io::Mesh& mesh) {
   for (CellType t : mesh.cell_types) {
     const std::size_t k = t == CellType::Hexahedron ? 6 : t == CellType::Prism ? 3
                           : t == CellType::Pyramid || t == CellType::Quadrangle ? 2 : 1;
-    const std::size_t per_piece = io::cell_dimension(t) == 3 ? 4
-                                  : t == CellType::Quadrangle ? 3 : std::size_t(io::cell_node_count(t));
+    const std::size_t per_piece = cell_dimension(t) == 3 ? 4
+                                  : t == CellType::Quadrangle ? 3 : std::size_t(cell_node_count(t));
     cells += k;
     corner_refs += k * per_piece;
   }
@@ -309,7 +312,7 @@ io::Mesh split_mesh_into_tetrahedra(const io::Mesh& mesh) {
     const int k = mesh.cell_size(c);
     const int physical = mesh.cell_physical[c];
     const std::int64_t source_coarse = has_coarse ? mesh.cell_coarse_id[c] : -1;
-    if (io::cell_dimension(type) == 3) {
+    if (cell_dimension(type) == 3) {
       for (int i = 0; i < k; ++i) {
         ids[i] = mesh.node_tag(std::size_t(cn[i]));
         pts[i] = mesh.nodes[std::size_t(cn[i])];

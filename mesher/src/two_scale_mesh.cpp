@@ -36,11 +36,11 @@ EdgeKey edge_key(Index a, Index b) {
   return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
 }
 
-const char* limit_name(io::FractureLimit l) {
+const char* limit_name(FractureLimit l) {
   switch (l) {
-    case io::FractureLimit::Recovered: return "recovered";
-    case io::FractureLimit::Extended: return "extended";
-    case io::FractureLimit::Truncated: return "truncated";
+    case FractureLimit::Recovered: return "recovered";
+    case FractureLimit::Extended: return "extended";
+    case FractureLimit::Truncated: return "truncated";
   }
   return "?";
 }
@@ -191,7 +191,7 @@ struct SurfaceEdges {
 
 }  // namespace
 
-TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureList& list,
+TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list,
                                     const TwoScaleOptions& options) {
   TwoScaleResult result;
   TwoScaleStats& st = result.stats;
@@ -216,7 +216,7 @@ TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureLi
   insertion.tol_angle = options.tol_angle;
   insertion.min_dihedral = options.min_dihedral;
   std::size_t count = 0;
-  for (const io::FractureSpec& spec : list.fractures) {
+  for (const FractureSpec& spec : list.fractures) {
     const auto tf = Clock::now();
     fractures.emplace_back(kernel::FracturePolygon(spec.corners));
     Fracture& f = fractures.back();
@@ -421,7 +421,7 @@ TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureLi
   // --- volume mesh (thesis 3.7) ---------------------------------------------------------
   t0 = Clock::now();
   progress("volumes");
-  io::Mesh& out = result.mesh;
+  Mesh& out = result.mesh;
   out.nodes = sk.nodes();
   std::vector<std::array<std::int64_t, 4>> tets;
   std::vector<std::int64_t> tet_coarse;
@@ -444,11 +444,11 @@ TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureLi
       if (!ph.convex) ++st.non_convex_polyhedra;
       if (untouched(sk, p)) {
         const CoarseElement& el = sk.coarse(ph.coarse);
-        const int n = corner_count(el.topology);
+        const int n = cell_node_count(el.topology);
         ids.assign(el.nodes.begin(), el.nodes.begin() + n);
         corners.clear();
         for (int k = 0; k < n; ++k) corners.push_back(sk.node(el.nodes[k]));
-        split_cell_into_tetrahedra(cell_type_of(el.topology), ids, corners, split);
+        split_cell_into_tetrahedra(el.topology, ids, corners, split);
         std::int64_t centre = -1;
         if (split.uses_centre) {
           centre = std::int64_t(out.nodes.size());
@@ -584,14 +584,14 @@ TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureLi
     const Index c = Index(tet_coarse[t]);
     int phys = dfnmesh ? c + 1 : sk.coarse(c).physical;
     if (!dfnmesh && phys <= 0) phys = 1;
-    out.add_cell(io::CellType::Tetrahedron, tets[t].data(), phys, c + 1, -1, c);
+    out.add_cell(CellType::Tetrahedron, tets[t].data(), phys, c + 1, -1, c);
   }
   if (dfnmesh) {
-    for (Index c = 0; c < Index(sk.coarse_count()); ++c) groups[{3, c + 1}] = "c" + std::to_string(c);
+    for (Index c = 0; c < Index(sk.coarse_count()); ++c) groups[{3, c + 1}] = coarse_element_name(c);
   } else {
     std::set<int> used;
     for (Index c = 0; c < Index(sk.coarse_count()); ++c) used.insert(sk.coarse(c).physical <= 0 ? 1 : sk.coarse(c).physical);
-    for (int tag : used) groups[{3, tag}] = coarse_names.count(tag) ? coarse_names[tag] : (tag == 1 ? "matrix" : "volume_" + std::to_string(tag));
+    for (int tag : used) groups[{3, tag}] = coarse_names.count(tag) ? coarse_names[tag] : volume_group_name(tag);
   }
   // 2D coarse boundary groups keep their tags; claim them first.
   std::map<int, std::string> boundary_names;
@@ -626,14 +626,13 @@ TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureLi
       tag = t2;
     }
     fracture_tag[i] = tag;
-    groups[{2, tag}] = dfnmesh ? "Fracture" + std::to_string(fractures[i].index)
-                               : "fracture_" + std::to_string(fractures[i].index);
+    groups[{2, tag}] = fracture_surface_name(fractures[i].index, options.names);
   }
   int entity2 = 1;
   for (std::size_t i = 0; i < fractures.size(); ++i) {
     for (const Tri& t : surfaces[i].triangles) {
       const std::int64_t n[3] = {t[0], t[1], t[2]};
-      out.add_cell(io::CellType::Triangle, n, fracture_tag[i], entity2);
+      out.add_cell(CellType::Triangle, n, fracture_tag[i], entity2);
     }
     st.fracture_triangles += surfaces[i].triangles.size();
     st.fractures[i].surface_triangles = surfaces[i].triangles.size();
@@ -643,21 +642,21 @@ TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureLi
     int t = tag;
     if (t == 0) {
       t = fresh_tag(2, 1);
-      groups[{2, t}] = "domain_boundary";
+      groups[{2, t}] = kDomainBoundaryGroup;
     }
     for (const Tri& tr : v) {
       const std::int64_t n[3] = {tr[0], tr[1], tr[2]};
-      out.add_cell(io::CellType::Triangle, n, t, entity2);
+      out.add_cell(CellType::Triangle, n, t, entity2);
     }
     st.domain_boundary_triangles += v.size();
     ++entity2;
   }
   {
     const int t = fresh_tag(2, 1);
-    groups[{2, t}] = "coarse_skeleton";
+    groups[{2, t}] = kSkeletonGroup;
     for (const Tri& tr : skeleton_tris) {
       const std::int64_t n[3] = {tr[0], tr[1], tr[2]};
-      out.add_cell(io::CellType::Triangle, n, t, entity2);
+      out.add_cell(CellType::Triangle, n, t, entity2);
     }
     st.skeleton_triangles = skeleton_tris.size();
     ++entity2;
@@ -667,15 +666,14 @@ TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureLi
   for (std::size_t i = 0; i < fractures.size(); ++i) {
     if (surfaces[i].triangles.empty()) continue;
     const int t = fresh_tag(1, 1);
-    groups[{1, t}] = dfnmesh ? "BCfrac" + std::to_string(fractures[i].index)
-                             : "fracture_" + std::to_string(fractures[i].index) + "_boundary";
+    groups[{1, t}] = fracture_boundary_name(fractures[i].index, options.names);
     std::vector<EdgeKey> keys;
     for (const auto& [key, uses] : surfaces[i].edge_uses)
       if (uses == 1) keys.push_back(key);
     std::sort(keys.begin(), keys.end());
     for (EdgeKey k : keys) {
       const std::int64_t n[2] = {std::int64_t(k >> 32), std::int64_t(k & 0xffffffffu)};
-      out.add_cell(io::CellType::Line, n, t, entity1);
+      out.add_cell(CellType::Line, n, t, entity1);
     }
     st.boundary_edges += keys.size();
     st.fractures[i].boundary_edges = keys.size();
@@ -685,10 +683,10 @@ TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureLi
     const int a = std::min(fractures[path.i].index, fractures[path.j].index);
     const int b = std::max(fractures[path.i].index, fractures[path.j].index);
     const int t = fresh_tag(1, 1);
-    groups[{1, t}] = (dfnmesh ? "fracIntersection_" : "intersection_") + std::to_string(a) + "_" + std::to_string(b);
+    groups[{1, t}] = intersection_name(a, b, options.names);
     for (const auto& e : path.edges) {
       const std::int64_t n[2] = {e[0], e[1]};
-      out.add_cell(io::CellType::Line, n, t, entity1);
+      out.add_cell(CellType::Line, n, t, entity1);
     }
     st.intersection_edges += path.edges.size();
     ++entity1;

@@ -13,7 +13,7 @@
 #include <unordered_map>
 #include <utility>
 
-#include "dfnkit/io/mesh_check.h"
+#include "dfnkit/mesh/mesh_check.h"
 #include "dfnkit/kernel/check.h"
 #include "dfnkit/kernel/error.h"
 #include "dfnkit/kernel/exact.h"
@@ -27,8 +27,6 @@ namespace {
 using dfn::kernel::InputError;
 using dfn::kernel::Point3;
 using dfn::kernel::Sign;
-using io::CellType;
-using io::Mesh;
 
 // ---------------------------------------------------------------------------------------
 // Refinement patterns.
@@ -84,10 +82,8 @@ constexpr int kTetInner[3][4][4] = {
     {{7, 5, 4, 6}, {7, 5, 6, 9}, {7, 5, 9, 8}, {7, 5, 8, 4}},
 };
 
-// Reference position (bit x + 2y + 4z) of each Gmsh hexahedron corner, and back (the
-// permutation is its own inverse: Gmsh runs each ring 0,1,3,2 in bit order).
-constexpr int kHexGmshOfBits[8] = {0, 1, 3, 2, 4, 5, 7, 6};
-constexpr int kQuadGmshOfBits[4] = {0, 1, 3, 2};
+constexpr const auto& kHexGmshOfBits = kHexCornerOfBits;
+constexpr const auto& kQuadGmshOfBits = kQuadCornerOfBits;
 
 struct Patterns {
   Pattern point, line, triangle, quad, hex, prism, pyramid;
@@ -386,7 +382,7 @@ Mesh refine_once(const Mesh& in, std::vector<std::int64_t>& parent) {
   for (std::size_t c = 0; c < m; ++c) {
     const Pattern& p = pattern_of(in.cell_types[c]);
     out_cells += std::size_t(p.child_count);
-    for (int k = 0; k < p.child_count; ++k) out_entries += std::size_t(io::cell_node_count(p.children[std::size_t(k)].type));
+    for (int k = 0; k < p.child_count; ++k) out_entries += std::size_t(cell_node_count(p.children[std::size_t(k)].type));
     for (int k = 0; k < p.node_count; ++k) {
       edge_uses += p.nodes[std::size_t(k)].count == 2;
       face_uses += p.nodes[std::size_t(k)].count == 4;
@@ -462,7 +458,7 @@ Mesh refine_once(const Mesh& in, std::vector<std::int64_t>& parent) {
     for (int k = 0; k < p->child_count; ++k) {
       const Child& ch = p->children[std::size_t(k)];
       out.cell_types.push_back(ch.type);
-      const int count = io::cell_node_count(ch.type);
+      const int count = cell_node_count(ch.type);
       for (int v = 0; v < count; ++v) out.cell_nodes.push_back(local[std::size_t(ch.node[std::size_t(v)])]);
       out.cell_offsets.push_back(std::int64_t(out.cell_nodes.size()));
       out.cell_physical.push_back(in.cell_physical[c]);
@@ -476,18 +472,18 @@ Mesh refine_once(const Mesh& in, std::vector<std::int64_t>& parent) {
 
 }  // namespace
 
-int uniform_children_count(io::CellType t) { return pattern_of(t).child_count; }
+int uniform_children_count(CellType t) { return pattern_of(t).child_count; }
 
-io::Mesh refine_uniformly(const io::Mesh& mesh, int levels, std::vector<std::int64_t>* parent_of_cell) {
+Mesh refine_uniformly(const Mesh& mesh, int levels, std::vector<std::int64_t>* parent_of_cell) {
   std::string why;
   if (!mesh.is_valid(&why)) throw InputError("refine_uniformly: the mesh is not valid: " + why);
   if (levels < 0) throw InputError("refine_uniformly: levels is " + std::to_string(levels) + ", must be >= 0");
   {  // size of the result, before any allocation
-    std::array<double, io::kCellTypeCount> count{};
+    std::array<double, kCellTypeCount> count{};
     for (CellType t : mesh.cell_types) ++count[std::size_t(t)];
     for (int l = 0; l < levels; ++l) {
-      std::array<double, io::kCellTypeCount> next{};
-      for (int t = 0; t < io::kCellTypeCount; ++t) {
+      std::array<double, kCellTypeCount> next{};
+      for (int t = 0; t < kCellTypeCount; ++t) {
         const Pattern& p = pattern_of(CellType(t));
         for (int k = 0; k < p.child_count; ++k) next[std::size_t(p.children[std::size_t(k)].type)] += count[std::size_t(t)];
       }
@@ -521,7 +517,7 @@ io::Mesh refine_uniformly(const io::Mesh& mesh, int levels, std::vector<std::int
   current.cell_coarse_id.assign(current.cell_count(), -1);
   std::int64_t coarse = 0;
   for (std::size_t c = 0; c < current.cell_count(); ++c)
-    if (io::cell_dimension(current.cell_types[c]) == 3) {
+    if (cell_dimension(current.cell_types[c]) == 3) {
       current.cell_coarse_id[c] = coarse;
       DFN_ASSERT(coarse < std::int64_t(INT32_MAX), "entity tags are ints; kMaxRefinedCells keeps them small");
       current.cell_entity[c] = int(coarse + 1);
@@ -544,45 +540,6 @@ io::Mesh refine_uniformly(const io::Mesh& mesh, int levels, std::vector<std::int
 
 namespace {
 
-// Corner tetrahedra (a corner, then its three edge neighbours in positive order), Gmsh
-// order; the same convention as io::check_mesh.
-struct CornerTable {
-  int count;
-  int tets[8][4];
-};
-const CornerTable& corners_of(CellType t) {
-  static const CornerTable tet{1, {{0, 1, 2, 3}}};
-  static const CornerTable hex{8, {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
-                                   {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}}};
-  static const CornerTable prism{6, {{0, 1, 2, 3}, {1, 2, 0, 4}, {2, 0, 1, 5},
-                                     {3, 5, 4, 0}, {4, 3, 5, 1}, {5, 4, 3, 2}}};
-  static const CornerTable pyramid{4, {{0, 1, 3, 4}, {1, 2, 0, 4}, {2, 3, 1, 4}, {3, 0, 2, 4}}};
-  switch (t) {
-    case CellType::Tetrahedron: return tet;
-    case CellType::Hexahedron: return hex;
-    case CellType::Prism: return prism;
-    default: return pyramid;
-  }
-}
-
-// Faces of the 3D types (cyclic order), -1 pads triangles.
-struct FaceTable {
-  int count;
-  int nodes[6][4];
-};
-const FaceTable& faces_of(CellType t) {
-  static const FaceTable tet{4, {{0, 2, 1, -1}, {0, 1, 3, -1}, {0, 3, 2, -1}, {1, 2, 3, -1}}};
-  static const FaceTable hex{6, {{0, 3, 2, 1}, {0, 1, 5, 4}, {0, 4, 7, 3}, {1, 2, 6, 5}, {2, 3, 7, 6}, {4, 5, 6, 7}}};
-  static const FaceTable prism{5, {{0, 2, 1, -1}, {3, 4, 5, -1}, {0, 1, 4, 3}, {0, 3, 5, 2}, {1, 2, 5, 4}}};
-  static const FaceTable pyramid{5, {{0, 3, 2, 1}, {0, 1, 4, -1}, {1, 2, 4, -1}, {2, 3, 4, -1}, {3, 0, 4, -1}}};
-  switch (t) {
-    case CellType::Tetrahedron: return tet;
-    case CellType::Hexahedron: return hex;
-    case CellType::Prism: return prism;
-    default: return pyramid;
-  }
-}
-
 struct FaceRecord {
   std::array<std::int64_t, 4> key;  // sorted node indices; -1 first for triangles
   std::int64_t cell;
@@ -600,11 +557,11 @@ constexpr std::size_t kMaxWarnings = 10;
 
 }  // namespace
 
-CoarseMesh prepare_coarse_mesh(const io::Mesh& mesh) {
+CoarseMesh prepare_coarse_mesh(const Mesh& mesh) {
   std::string why;
   if (!mesh.is_valid(&why)) throw InputError("coarse mesh: the mesh arrays are inconsistent: " + why);
   auto cell_name = [&](std::int64_t c) {
-    return std::string(io::to_string(mesh.cell_types[std::size_t(c)])) + " " +
+    return std::string(to_string(mesh.cell_types[std::size_t(c)])) + " " +
            std::to_string(mesh.cell_tag(std::size_t(c))) + " (cell index " + std::to_string(c) + ")";
   };
   auto node_name = [&](std::int64_t i) { return "node " + std::to_string(mesh.node_tag(std::size_t(i))); };
@@ -612,7 +569,7 @@ CoarseMesh prepare_coarse_mesh(const io::Mesh& mesh) {
   CoarseMesh r;
   std::map<int, int> volume_tags, boundary_tags;  // physical tag -> present
   for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
-    const int dim = io::cell_dimension(mesh.cell_types[c]);
+    const int dim = cell_dimension(mesh.cell_types[c]);
     if (dim == 3) {
       r.volume_cells.push_back(std::int64_t(c));
       if (mesh.cell_physical[c] != 0) volume_tags[mesh.cell_physical[c]] = 1;
@@ -631,7 +588,7 @@ CoarseMesh prepare_coarse_mesh(const io::Mesh& mesh) {
     const CellType t = mesh.cell_types[std::size_t(c)];
     const std::int64_t* n = mesh.cell(std::size_t(c));
     const auto P = [&](int k) -> const Point3& { return mesh.nodes[std::size_t(n[k])]; };
-    const CornerTable& ct = corners_of(t);
+    const CornerTetrahedra& ct = corner_tetrahedra(t);
     for (int k = 0; k < ct.count; ++k) {
       const int* q = ct.tets[k];
       const Sign s = dfn::kernel::orient3d(P(q[0]), P(q[1]), P(q[2]), P(q[3]));
@@ -648,7 +605,7 @@ CoarseMesh prepare_coarse_mesh(const io::Mesh& mesh) {
   // Faces: shared by at most two cells; quadrilaterals checked for planarity once each.
   std::vector<FaceRecord> faces;
   for (std::int64_t c : r.volume_cells) {
-    const FaceTable& ft = faces_of(mesh.cell_types[std::size_t(c)]);
+    const FaceTable& ft = outward_faces(mesh.cell_types[std::size_t(c)]);
     const std::int64_t* n = mesh.cell(std::size_t(c));
     for (int f = 0; f < ft.count; ++f) {
       std::int64_t fn[4];
@@ -673,7 +630,7 @@ CoarseMesh prepare_coarse_mesh(const io::Mesh& mesh) {
     const FaceRecord& f = faces[i];
     if (f.key[0] >= 0) {  // a quadrilateral
       const std::int64_t* n = mesh.cell(std::size_t(f.cell));
-      const int* l = faces_of(mesh.cell_types[std::size_t(f.cell)]).nodes[f.local];
+      const int* l = outward_faces(mesh.cell_types[std::size_t(f.cell)]).nodes[f.local];
       const auto P = [&](int k) -> const Point3& { return mesh.nodes[std::size_t(n[l[k]])]; };
       if (dfn::kernel::orient3d(P(0), P(1), P(2), P(3)) != Sign::Zero) {
         ++r.non_planar_faces;
@@ -698,7 +655,7 @@ CoarseMesh prepare_coarse_mesh(const io::Mesh& mesh) {
   }
 
   // Duplicate nodes and conformity of the boundary surface.
-  const io::MeshCheckReport report = io::check_mesh(mesh, 1);
+  const MeshCheckReport report = check_mesh(mesh, 1);
   const std::string first = report.problems.empty() ? std::string() : ": " + report.problems.front();
   if (report.duplicate_nodes)
     throw InputError("coarse mesh: " + std::to_string(report.duplicate_nodes) + " duplicate node(s)" + first);
@@ -708,10 +665,10 @@ CoarseMesh prepare_coarse_mesh(const io::Mesh& mesh) {
   DFN_ASSERT(report.ok(), "every check_mesh error was turned into an InputError above");
 
   auto groups = [&](const std::map<int, int>& tags, int dim) {
-    std::vector<io::PhysicalGroup> out;
+    std::vector<PhysicalGroup> out;
     for (const auto& [tag, present] : tags) {
-      io::PhysicalGroup g{dim, tag, {}};
-      for (const io::PhysicalGroup& pg : mesh.physical_groups)
+      PhysicalGroup g{dim, tag, {}};
+      for (const PhysicalGroup& pg : mesh.physical_groups)
         if (pg.dim == dim && pg.tag == tag) g.name = pg.name;
       out.push_back(std::move(g));
     }

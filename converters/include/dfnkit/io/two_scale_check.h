@@ -37,17 +37,13 @@
 
 #include "dfnkit/io/fracture_list.h"
 #include "dfnkit/io/mesh.h"
+#include "dfnkit/mesh/group_names.h"
 
 namespace dfn::io {
 
-/// Which names the groups carry (docs/mesher.md, output groups).
-enum class GroupNames : std::uint8_t {
-  Dfnkit,   ///< fracture_<i>, fracture_<i>_boundary, intersection_<i>_<j>, coarse_skeleton
-  Dfnmesh,  ///< Fracture<i>, BCfrac<i>, fracIntersection_<i>_<j>, coarse_skeleton
-};
-
-/// "dfnkit" or "dfnmesh".
-const char* to_string(GroupNames n);
+/// Which names the groups carry: the model's table (dfnkit/mesh/group_names.h).
+using dfn::GroupNames;
+using dfn::to_string;
 
 /// Default tolerance on the distance of fracture vertices to their plane when neither the
 /// user nor a JSON configuration gives one (the original tool's TolDist default).

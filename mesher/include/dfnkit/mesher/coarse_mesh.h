@@ -9,14 +9,14 @@
 #include <string>
 #include <vector>
 
-#include "dfnkit/io/mesh.h"
+#include "dfnkit/mesh/mesh.h"
 
 namespace dfn::mesher {
 
 /// A coarse mesh that passed prepare_coarse_mesh. Plain data.
 struct CoarseMesh {
   /// The input mesh, unchanged.
-  io::Mesh mesh;
+  Mesh mesh;
   /// Indices (into mesh cells) of the 3D cells, in mesh order: coarse element e is cell
   /// volume_cells[e] (docs/mesher.md: 3D cells numbered first to last; entity tag = e + 1).
   std::vector<std::int64_t> volume_cells;
@@ -25,9 +25,9 @@ struct CoarseMesh {
   std::vector<std::int64_t> boundary_cells;
   /// One group per distinct nonzero physical tag of the 3D cells, by increasing tag, named
   /// from mesh.physical_groups (dimension 3); the name is empty when the file gave none.
-  std::vector<io::PhysicalGroup> volume_groups;
+  std::vector<PhysicalGroup> volume_groups;
   /// The same for the 2D cells' physical tags (dimension 2 names).
-  std::vector<io::PhysicalGroup> boundary_groups;
+  std::vector<PhysicalGroup> boundary_groups;
   /// Distinct quadrilateral faces of 3D cells whose four corners are not coplanar (exact
   /// orient3d). Common in real meshes and accepted: a warning, not an error.
   std::size_t non_planar_faces = 0;
@@ -48,10 +48,10 @@ struct CoarseMesh {
 /// - a face is shared by three or more 3D cells (the message names them);
 /// - a 2D cell is not a face of any 3D cell;
 /// - two nodes have the same coordinates, or the boundary is not a closed conforming
-///   surface (hanging nodes, faces met by non-matching faces), as io::check_mesh finds.
+///   surface (hanging nodes, faces met by non-matching faces), as check_mesh finds.
 /// Non-planar quadrilateral faces are counted in CoarseMesh::non_planar_faces.
 ///
 /// Cost: O(n log n) in the number of cells (faces are sorted).
-CoarseMesh prepare_coarse_mesh(const io::Mesh& mesh);
+CoarseMesh prepare_coarse_mesh(const Mesh& mesh);
 
 }  // namespace dfn::mesher

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "dfnkit/io/fracture_list.h"
+#include "dfnkit/mesh/fracture_spec.h"
 #include "dfnkit/kernel/fracture_polygon.h"
 #include "dfnkit/mesher/skeleton_mesh.h"
 
@@ -38,7 +38,7 @@ struct InsertionOptions {
 /// A fracture and what its insertion did.
 struct Fracture {
   int index = 0;  ///< the user's fracture index
-  io::FractureLimit limit = io::FractureLimit::Truncated;
+  FractureLimit limit = FractureLimit::Truncated;
   int material_id = 100;
   kernel::FracturePolygon polygon;
   /// Faces making up the fracture surface (youngest when added; expand with

@@ -28,10 +28,10 @@
 #include <string>
 #include <vector>
 
-#include "dfnkit/io/mesh.h"
+#include "dfnkit/mesh/mesh.h"
 #include "dfnkit/kernel/point.h"
 #include "dfnkit/kernel/rolodex.h"
-#include "dfnkit/mesher/topology.h"
+#include "dfnkit/mesh/sides.h"
 
 namespace dfn::mesher {
 
@@ -64,7 +64,7 @@ struct Rib {
 };
 
 struct Face {
-  Topology topology = Topology::Triangle;  ///< Triangle or Quadrilateral
+  CellType topology = CellType::Triangle;  ///< Triangle or Quadrilateral
   std::uint8_t reversed = 0;     ///< bit k: rib k runs from corner k+1 to corner k
   std::uint8_t child_count = 0;
   std::array<Index, 4> nodes{kNone, kNone, kNone, kNone};
@@ -77,14 +77,14 @@ struct Face {
   Index coarse_face = kNone;
   /// Physical tag of the coarse mesh's boundary group it lies in, 0 when none; inherited.
   int boundary_physical = 0;
-  int corner_count() const { return topology == Topology::Triangle ? 3 : 4; }
+  int corner_count() const { return topology == CellType::Triangle ? 3 : 4; }
   bool is_youngest() const { return child_count == 0; }
 };
 
 /// A 3D element of the coarse mesh: its corners (Gmsh order) and its face sides mapped to
 /// skeleton faces (NeoPZ face order).
 struct CoarseElement {
-  Topology topology = Topology::Hexahedron;
+  CellType topology = CellType::Hexahedron;
   std::array<Index, 8> nodes{};
   std::array<Index, 6> faces{};
   int physical = 0;  ///< the coarse mesh's physical tag
@@ -115,7 +115,7 @@ class SkeletonMesh {
   /// their physical group (`boundary_physical`); the others are counted in
   /// `unmatched_surface_cells`. Throws kernel::InputError naming the cell when a face is
   /// shared by more than two cells or two cells lie on the same side of a face.
-  static SkeletonMesh from_coarse_mesh(const io::Mesh& mesh);
+  static SkeletonMesh from_coarse_mesh(const Mesh& mesh);
 
   // --- sizes and elements -------------------------------------------------------------
   std::size_t node_count() const { return nodes_.size(); }

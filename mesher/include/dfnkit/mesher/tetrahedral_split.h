@@ -34,7 +34,7 @@
 #include <cstdint>
 #include <span>
 
-#include "dfnkit/io/mesh.h"
+#include "dfnkit/mesh/mesh.h"
 #include "dfnkit/kernel/point.h"
 
 namespace dfn::mesher {
@@ -65,8 +65,8 @@ struct CellFace {
 };
 
 /// The faces of a 3D cell type (tetrahedron 4, hexahedron 6, prism 5, pyramid 5), in the
-/// same order and orientation as io::check_mesh uses. Empty for a non-3D type.
-std::span<const CellFace> cell_faces(io::CellType type);
+/// same order and orientation as check_mesh uses. Empty for a non-3D type.
+std::span<const CellFace> cell_faces(CellType type);
 
 /// Most tetrahedra one cell splits into: a hexahedron around its centre, 6 faces x 2.
 constexpr int kMaxSplitTetrahedra = 12;
@@ -82,13 +82,13 @@ struct SplitPattern {
 
 /// The table of a type, indexed by configuration: 64 entries for hexahedra, 8 for prisms,
 /// 2 for pyramids, 1 for tetrahedra (itself); empty for other types.
-std::span<const SplitPattern> split_patterns(io::CellType type);
+std::span<const SplitPattern> split_patterns(CellType type);
 
 /// The configuration of a cell: bit q set when its q-th quadrilateral face (cell_faces
 /// order, quadrilaterals only) takes diagonal D13 under quad_diagonal. 0 for a tetrahedron.
 /// `global_ids` has cell_node_count(type) entries, in Gmsh order. Throws InputError when a
 /// quadrilateral face repeats an id.
-int split_configuration(io::CellType type, std::span<const std::int64_t> global_ids);
+int split_configuration(CellType type, std::span<const std::int64_t> global_ids);
 
 /// The tetrahedra of one cell. Fixed size: filling it allocates nothing.
 struct TetSplitOutput {
@@ -114,7 +114,7 @@ struct TetSplitOutput {
 /// the centre split. Throws kernel::InputError, naming the cell by its global ids, when the
 /// centre split is invalid too (a flat, folded or badly non-convex cell), when sizes do not
 /// match the type, or when the type is not a 3D type.
-void split_cell_into_tetrahedra(io::CellType type, std::span<const std::int64_t> global_ids,
+void split_cell_into_tetrahedra(CellType type, std::span<const std::int64_t> global_ids,
                                 std::span<const kernel::Point3> corners, TetSplitOutput& out);
 
 /// Splits every 3D cell of `mesh` into tetrahedra and every quadrilateral into two triangles
@@ -129,6 +129,6 @@ void split_cell_into_tetrahedra(io::CellType type, std::span<const std::int64_t>
 /// cell), and its entity is coarse id + 1; 0D-2D pieces keep their source's entity and coarse
 /// id (-1 when none). Physical groups are copied. Throws InputError naming the cell (index and
 /// tag) as split_cell_into_tetrahedra does. Precondition: mesh.is_valid().
-io::Mesh split_mesh_into_tetrahedra(const io::Mesh& mesh);
+Mesh split_mesh_into_tetrahedra(const Mesh& mesh);
 
 }  // namespace dfn::mesher

@@ -14,13 +14,14 @@
 #include <string>
 #include <vector>
 
-#include "dfnkit/io/fracture_list.h"
-#include "dfnkit/io/mesh.h"
+#include "dfnkit/mesh/fracture_spec.h"
+#include "dfnkit/mesh/group_names.h"
+#include "dfnkit/mesh/mesh.h"
 
 namespace dfn::mesher {
 
 /// Group names written: dfnkit's (docs/mesher.md) or the original tool's, for its consumers.
-enum class OutputNames { Dfnkit, Dfnmesh };
+using OutputNames = GroupNames;
 
 /// Default of TwoScaleOptions::min_dihedral, radians.
 inline constexpr double kDefaultMinDihedral = 0.0;
@@ -83,7 +84,7 @@ struct TwoScaleStats {
 };
 
 struct TwoScaleResult {
-  io::Mesh mesh;
+  Mesh mesh;
   TwoScaleStats stats;
 };
 
@@ -91,7 +92,7 @@ struct TwoScaleResult {
 /// order; it must satisfy prepare_coarse_mesh's checks) with `fractures` inserted one at a
 /// time in list order. Throws kernel::InputError naming the fracture when one cannot be
 /// inserted.
-TwoScaleResult build_two_scale_mesh(const io::Mesh& coarse, const io::FractureList& fractures,
+TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& fractures,
                                     const TwoScaleOptions& options = {});
 
 /// The stats as JSON text (what `--stats FILE.json` writes).

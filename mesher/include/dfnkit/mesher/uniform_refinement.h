@@ -36,17 +36,17 @@
 #include <cstdint>
 #include <vector>
 
-#include "dfnkit/io/mesh.h"
+#include "dfnkit/mesh/mesh.h"
 
 namespace dfn::mesher {
 
-/// Most cells refine_uniformly will produce (10^8, like io::kMaxBoxCells); a larger request
+/// Most cells refine_uniformly will produce (10^8, like the box generator's kMaxBoxCells); a larger request
 /// is an InputError instead of an allocation failure.
 constexpr std::int64_t kMaxRefinedCells = 100'000'000;
 
 /// Number of children of a cell of type `t` in one uniform refinement step: 1, 2, 4, 4, 8,
 /// 8, 8, 10 for point, line, triangle, quadrangle, tetrahedron, hexahedron, prism, pyramid.
-int uniform_children_count(io::CellType t);
+int uniform_children_count(CellType t);
 
 /// Refines every cell of `mesh` uniformly `levels` times (see the file comment).
 ///
@@ -73,7 +73,7 @@ int uniform_children_count(io::CellType t);
 ///   input cell it descends from (over all levels)
 /// \throws dfn::kernel::InputError when the mesh is not valid (with is_valid's reason),
 ///   levels < 0, or the result would have more than kMaxRefinedCells cells.
-io::Mesh refine_uniformly(const io::Mesh& mesh, int levels,
+Mesh refine_uniformly(const Mesh& mesh, int levels,
                           std::vector<std::int64_t>* parent_of_cell = nullptr);
 
 }  // namespace dfn::mesher

@@ -4,14 +4,14 @@
 #include <map>
 #include <set>
 
-#include "dfnkit/mesher/topology.h"
+#include "dfnkit/mesh/sides.h"
 
-using namespace dfn::mesher;
+using namespace dfn;
 
 namespace {
-const Topology kAll[] = {Topology::Point,       Topology::Line,    Topology::Triangle,
-                         Topology::Quadrilateral, Topology::Tetrahedron, Topology::Pyramid,
-                         Topology::Prism,       Topology::Hexahedron};
+const CellType kAll[] = {CellType::Point,       CellType::Line,    CellType::Triangle,
+                         CellType::Quadrangle, CellType::Tetrahedron, CellType::Pyramid,
+                         CellType::Prism,       CellType::Hexahedron};
 }
 
 TEST_CASE("side counts are those of the thesis' Table 2.1") {
@@ -20,18 +20,18 @@ TEST_CASE("side counts are those of the thesis' Table 2.1") {
                               {4, 4, 1, 0, 9},  {4, 6, 4, 1, 15}, {5, 8, 5, 1, 19},
                               {6, 9, 5, 1, 21}, {8, 12, 6, 1, 27}};
   for (int i = 0; i < 8; ++i) {
-    const Topology t = kAll[i];
+    const CellType t = kAll[i];
     INFO(to_string(t));
     for (int d = 0; d < 4; ++d) CHECK(side_count(t, d) == expected[i][d]);
     CHECK(side_count(t) == expected[i][4]);
-    CHECK(corner_count(t) == expected[i][0]);
-    CHECK(side_dimension(t, side_count(t) - 1) == dimension(t));
+    CHECK(cell_node_count(t) == expected[i][0]);
+    CHECK(side_dimension(t, side_count(t) - 1) == cell_dimension(t));
     CHECK(side_topology(t, side_count(t) - 1) == t);
   }
 }
 
 TEST_CASE("sides go from corners to edges to faces to the interior") {
-  for (Topology t : kAll) {
+  for (CellType t : kAll) {
     INFO(to_string(t));
     int previous = 0;
     for (int s = 0; s < side_count(t); ++s) {
@@ -39,35 +39,35 @@ TEST_CASE("sides go from corners to edges to faces to the interior") {
       previous = side_dimension(t, s);
       const auto cs = side_corners(t, s);
       // A side's corner count follows from its topology.
-      CHECK(int(cs.size()) == corner_count(side_topology(t, s)));
+      CHECK(int(cs.size()) == cell_node_count(side_topology(t, s)));
       std::set<int> distinct(cs.begin(), cs.end());
       CHECK(distinct.size() == cs.size());
-      for (auto c : cs) CHECK(int(c) < corner_count(t));
+      for (auto c : cs) CHECK(int(c) < cell_node_count(t));
     }
-    for (int d = 0; d <= dimension(t); ++d)
+    for (int d = 0; d <= cell_dimension(t); ++d)
       for (int s = first_side(t, d); s < first_side(t, d) + side_count(t, d); ++s) CHECK(side_dimension(t, s) == d);
   }
 }
 
 TEST_CASE("NeoPZ numbering of a few sides, checked by hand") {
-  auto corners = [](Topology t, int s) {
+  auto corners = [](CellType t, int s) {
     auto cs = side_corners(t, s);
     return std::vector<int>(cs.begin(), cs.end());
   };
-  CHECK(corners(Topology::Tetrahedron, 6) == std::vector<int>{2, 0});
-  CHECK(corners(Topology::Tetrahedron, 12) == std::vector<int>{1, 2, 3});
-  CHECK(corners(Topology::Pyramid, 16) == std::vector<int>{3, 2, 4});
-  CHECK(corners(Topology::Prism, 18) == std::vector<int>{0, 2, 5, 3});
-  CHECK(corners(Topology::Prism, 14) == std::vector<int>{5, 3});
-  CHECK(corners(Topology::Hexahedron, 19) == std::vector<int>{7, 4});
-  CHECK(corners(Topology::Hexahedron, 23) == std::vector<int>{3, 2, 6, 7});
-  CHECK(corners(Topology::Quadrilateral, 7) == std::vector<int>{3, 0});
-  CHECK(edge_between(Topology::Hexahedron, 6, 2) == 14);
-  CHECK(edge_between(Topology::Hexahedron, 0, 6) == -1);
+  CHECK(corners(CellType::Tetrahedron, 6) == std::vector<int>{2, 0});
+  CHECK(corners(CellType::Tetrahedron, 12) == std::vector<int>{1, 2, 3});
+  CHECK(corners(CellType::Pyramid, 16) == std::vector<int>{3, 2, 4});
+  CHECK(corners(CellType::Prism, 18) == std::vector<int>{0, 2, 5, 3});
+  CHECK(corners(CellType::Prism, 14) == std::vector<int>{5, 3});
+  CHECK(corners(CellType::Hexahedron, 19) == std::vector<int>{7, 4});
+  CHECK(corners(CellType::Hexahedron, 23) == std::vector<int>{3, 2, 6, 7});
+  CHECK(corners(CellType::Quadrangle, 7) == std::vector<int>{3, 0});
+  CHECK(edge_between(CellType::Hexahedron, 6, 2) == 14);
+  CHECK(edge_between(CellType::Hexahedron, 0, 6) == -1);
 }
 
 TEST_CASE("faces of every volume are closed: Euler's formula and each edge in two faces") {
-  for (Topology t : {Topology::Tetrahedron, Topology::Pyramid, Topology::Prism, Topology::Hexahedron}) {
+  for (CellType t : {CellType::Tetrahedron, CellType::Pyramid, CellType::Prism, CellType::Hexahedron}) {
     INFO(to_string(t));
     CHECK(side_count(t, 0) - side_count(t, 1) + side_count(t, 2) == 2);
     std::map<int, int> uses;
@@ -87,12 +87,12 @@ TEST_CASE("faces of every volume are closed: Euler's formula and each edge in tw
 TEST_CASE("outward flags make every face loop outward-consistent") {
   // Hand-computed for the hexahedron and the tetrahedron from the reference coordinates.
   const bool hex[6] = {false, true, true, false, false, true};
-  for (int j = 0; j < 6; ++j) CHECK(face_points_outward(Topology::Hexahedron, 20 + j) == hex[j]);
+  for (int j = 0; j < 6; ++j) CHECK(face_points_outward(CellType::Hexahedron, 20 + j) == hex[j]);
   const bool tet[4] = {false, true, true, false};
-  for (int j = 0; j < 4; ++j) CHECK(face_points_outward(Topology::Tetrahedron, 10 + j) == tet[j]);
+  for (int j = 0; j < 4; ++j) CHECK(face_points_outward(CellType::Tetrahedron, 10 + j) == tet[j]);
   // Independent of the flags' derivation: outward loops of a closed surface run along each
   // edge once in each direction.
-  for (Topology t : {Topology::Tetrahedron, Topology::Pyramid, Topology::Prism, Topology::Hexahedron}) {
+  for (CellType t : {CellType::Tetrahedron, CellType::Pyramid, CellType::Prism, CellType::Hexahedron}) {
     INFO(to_string(t));
     std::map<std::pair<int, int>, int> directed;
     for (int f = first_side(t, 2); f < first_side(t, 3); ++f) {
@@ -106,12 +106,6 @@ TEST_CASE("outward flags make every face loop outward-consistent") {
       CHECK(directed.count({e.second, e.first}) == 1);
     }
   }
-  CHECK_THROWS(face_points_outward(Topology::Hexahedron, 8));
-  CHECK_THROWS(side_corners(Topology::Triangle, 7));
-}
-
-TEST_CASE("cell types map onto topologies and back") {
-  for (Topology t : kAll) CHECK(topology_of(cell_type_of(t)) == t);
-  CHECK(topology_of(dfn::io::CellType::Quadrangle) == Topology::Quadrilateral);
-  CHECK(dimension(topology_of(dfn::io::CellType::Prism)) == 3);
+  CHECK_THROWS(face_points_outward(CellType::Hexahedron, 8));
+  CHECK_THROWS(side_corners(CellType::Triangle, 7));
 }

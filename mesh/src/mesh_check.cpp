@@ -1,4 +1,4 @@
-#include "dfnkit/io/mesh_check.h"
+#include "dfnkit/mesh/mesh_check.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -7,78 +7,14 @@
 #include <unordered_map>
 
 #include "dfnkit/kernel/orient.h"
+#include "dfnkit/kernel/quality.h"
 #include "dfnkit/kernel/rolodex.h"
 
-namespace dfn::io {
+namespace dfn {
 
 namespace {
 
 using dfn::kernel::Sign;
-
-// Local faces (cyclic node order) of the 3D types, in Gmsh node order; -1 pads triangles.
-struct FaceTable {
-  int count;
-  int nodes[6][4];
-};
-const FaceTable& faces_of(CellType t) {
-  static const FaceTable tet{4, {{0, 2, 1, -1}, {0, 1, 3, -1}, {0, 3, 2, -1}, {1, 2, 3, -1}}};
-  static const FaceTable hex{6,
-                             {{0, 3, 2, 1}, {0, 1, 5, 4}, {0, 4, 7, 3}, {1, 2, 6, 5}, {2, 3, 7, 6}, {4, 5, 6, 7}}};
-  static const FaceTable prism{5, {{0, 2, 1, -1}, {3, 4, 5, -1}, {0, 1, 4, 3}, {0, 3, 5, 2}, {1, 2, 5, 4}}};
-  static const FaceTable pyramid{5, {{0, 3, 2, 1}, {0, 1, 4, -1}, {1, 2, 4, -1}, {2, 3, 4, -1}, {3, 0, 4, -1}}};
-  switch (t) {
-    case CellType::Tetrahedron: return tet;
-    case CellType::Hexahedron: return hex;
-    case CellType::Prism: return prism;
-    default: return pyramid;
-  }
-}
-
-// Corner tetrahedra (vertex, then its three edge neighbours in positive order) of each type;
-// a convex cell is positively oriented when all of them are.
-struct CornerTable {
-  int count;
-  int tets[8][4];
-};
-const CornerTable& corners_of(CellType t) {
-  static const CornerTable tet{1, {{0, 1, 2, 3}}};
-  static const CornerTable hex{8, {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
-                                   {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}}};
-  static const CornerTable prism{6, {{0, 1, 2, 3}, {1, 2, 0, 4}, {2, 0, 1, 5},
-                                     {3, 5, 4, 0}, {4, 3, 5, 1}, {5, 4, 3, 2}}};
-  static const CornerTable pyramid{4, {{0, 1, 3, 4}, {1, 2, 0, 4}, {2, 3, 1, 4}, {3, 0, 2, 4}}};
-  switch (t) {
-    case CellType::Tetrahedron: return tet;
-    case CellType::Hexahedron: return hex;
-    case CellType::Prism: return prism;
-    default: return pyramid;
-  }
-}
-
-// Tetrahedra of a fixed decomposition, for the (inexact) volume sum.
-struct TetSplit {
-  int count;
-  int tets[6][4];
-};
-const TetSplit& split_of(CellType t) {
-  static const TetSplit tet{1, {{0, 1, 2, 3}}};
-  static const TetSplit hex{6, {{0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}, {0, 5, 1, 6}}};
-  static const TetSplit prism{3, {{0, 1, 2, 3}, {1, 2, 3, 4}, {2, 3, 4, 5}}};
-  static const TetSplit pyramid{2, {{0, 1, 2, 4}, {0, 2, 3, 4}}};
-  switch (t) {
-    case CellType::Tetrahedron: return tet;
-    case CellType::Hexahedron: return hex;
-    case CellType::Prism: return prism;
-    default: return pyramid;
-  }
-}
-
-double tet_volume(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
-  using dfn::kernel::cross_inexact;
-  using dfn::kernel::dot_inexact;
-  using dfn::kernel::sub_inexact;
-  return dot_inexact(sub_inexact(b, a), cross_inexact(sub_inexact(c, a), sub_inexact(d, a))) / 6;
-}
 
 struct FaceRecord {
   std::array<std::int64_t, 4> key;  // sorted node indices, -1 first for triangles
@@ -128,7 +64,7 @@ MeshCheckReport check_mesh(const Mesh& mesh, std::size_t max_messages) {
     for (int k = 0; k < mesh.cell_size(c); ++k) used[std::size_t(n[k])] = 1;
     if (cell_dimension(t) != 3) continue;
     const auto P = [&](int k) -> const Point3& { return mesh.nodes[std::size_t(n[k])]; };
-    const CornerTable& ct = corners_of(t);
+    const CornerTetrahedra& ct = corner_tetrahedra(t);
     for (int k = 0; k < ct.count; ++k) {
       const int* q = ct.tets[k];
       if (dfn::kernel::orient3d(P(q[0]), P(q[1]), P(q[2]), P(q[3])) != Sign::Positive) {
@@ -137,12 +73,12 @@ MeshCheckReport check_mesh(const Mesh& mesh, std::size_t max_messages) {
         break;
       }
     }
-    const TetSplit& ts = split_of(t);
+    const VolumeTetrahedra& ts = volume_tetrahedra(t);
     for (int k = 0; k < ts.count; ++k) {
       const int* q = ts.tets[k];
-      r.volume_inexact += tet_volume(P(q[0]), P(q[1]), P(q[2]), P(q[3]));
+      r.volume_inexact += kernel::tetrahedron_volume_inexact(P(q[0]), P(q[1]), P(q[2]), P(q[3]));
     }
-    const FaceTable& ft = faces_of(t);
+    const FaceTable& ft = outward_faces(t);
     for (int f = 0; f < ft.count; ++f) {
       FaceRecord rec{{-1, -1, -1, -1}, std::int64_t(c), std::int8_t(f)};
       for (int k = 0; k < 4; ++k)
@@ -176,7 +112,7 @@ MeshCheckReport check_mesh(const Mesh& mesh, std::size_t max_messages) {
       ++r.boundary_faces;
       const FaceRecord& f = faces[i];
       const std::int64_t* n = mesh.cell(std::size_t(f.cell));
-      const int* local = faces_of(mesh.cell_types[std::size_t(f.cell)]).nodes[f.local];
+      const int* local = outward_faces(mesh.cell_types[std::size_t(f.cell)]).nodes[f.local];
       const int m = local[3] < 0 ? 3 : 4;
       for (int k = 0; k < m; ++k) {
         const std::int64_t a = n[local[k]], b = n[local[(k + 1) % m]], p = n[local[(k + 2) % m]];
@@ -237,4 +173,4 @@ std::string format_report(const MeshCheckReport& r) {
   return s.str();
 }
 
-}  // namespace dfn::io
+}  // namespace dfn

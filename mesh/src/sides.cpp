@@ -1,11 +1,11 @@
-#include "dfnkit/mesher/topology.h"
+#include "dfnkit/mesh/sides.h"
 
 #include <initializer_list>
 #include <stdexcept>
 
 #include "dfnkit/kernel/orient.h"
 
-namespace dfn::mesher {
+namespace dfn {
 namespace {
 
 struct Table {
@@ -71,25 +71,26 @@ Table make(int dim, int corners, List lower, std::initializer_list<std::array<do
   return t;
 }
 
-std::array<Table, kTopologyCount> build() {
-  std::array<Table, kTopologyCount> t;
-  t[0] = make(0, 1, {}, {{0, 0, 0}});
-  t[1] = make(1, 2, {}, {{0, 0, 0}, {1, 0, 0}});
-  t[2] = make(2, 3, {{0, 1}, {1, 2}, {2, 0}}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
-  t[3] = make(2, 4, {{0, 1}, {1, 2}, {2, 3}, {3, 0}}, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}});
-  t[4] = make(3, 4,
+std::array<Table, kCellTypeCount> build() {
+  std::array<Table, kCellTypeCount> t;
+  auto at = [&t](CellType c) -> Table& { return t[std::size_t(c)]; };
+  at(CellType::Point) = make(0, 1, {}, {{0, 0, 0}});
+  at(CellType::Line) = make(1, 2, {}, {{0, 0, 0}, {1, 0, 0}});
+  at(CellType::Triangle) = make(2, 3, {{0, 1}, {1, 2}, {2, 0}}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
+  at(CellType::Quadrangle) = make(2, 4, {{0, 1}, {1, 2}, {2, 3}, {3, 0}}, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}});
+  at(CellType::Tetrahedron) = make(3, 4,
               {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3},
                {0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {0, 2, 3}},
               {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}});
-  t[5] = make(3, 5,
+  at(CellType::Pyramid) = make(3, 5,
               {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {0, 4}, {1, 4}, {2, 4}, {3, 4},
                {0, 1, 2, 3}, {0, 1, 4}, {1, 2, 4}, {3, 2, 4}, {0, 3, 4}},
               {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}, {0, 0, 1}});
-  t[6] = make(3, 6,
+  at(CellType::Prism) = make(3, 6,
               {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 4}, {2, 5}, {3, 4}, {4, 5}, {5, 3},
                {0, 1, 2}, {0, 1, 4, 3}, {1, 2, 5, 4}, {0, 2, 5, 3}, {3, 4, 5}},
               {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}});
-  t[7] = make(3, 8,
+  at(CellType::Hexahedron) = make(3, 8,
               {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {0, 4}, {1, 5}, {2, 6}, {3, 7},
                {4, 5}, {5, 6}, {6, 7}, {7, 4},
                {0, 1, 2, 3}, {0, 1, 5, 4}, {1, 2, 6, 5}, {3, 2, 6, 7}, {0, 3, 7, 4}, {4, 5, 6, 7}},
@@ -97,8 +98,8 @@ std::array<Table, kTopologyCount> build() {
   return t;
 }
 
-const Table& table(Topology t) {
-  static const std::array<Table, kTopologyCount> all = build();
+const Table& table(CellType t) {
+  static const std::array<Table, kCellTypeCount> all = build();
   return all[static_cast<int>(t)];
 }
 
@@ -108,53 +109,37 @@ void check_side(const Table& tb, int s) {
 
 }  // namespace
 
-const char* to_string(Topology t) {
-  switch (t) {
-    case Topology::Point: return "point";
-    case Topology::Line: return "line";
-    case Topology::Triangle: return "triangle";
-    case Topology::Quadrilateral: return "quadrilateral";
-    case Topology::Tetrahedron: return "tetrahedron";
-    case Topology::Pyramid: return "pyramid";
-    case Topology::Prism: return "prism";
-    case Topology::Hexahedron: return "hexahedron";
-  }
-  return "?";
-}
-
-int dimension(Topology t) { return table(t).dim; }
-int corner_count(Topology t) { return table(t).corners; }
-int side_count(Topology t) { return table(t).sides; }
-int side_count(Topology t, int d) {
+int side_count(CellType t) { return table(t).sides; }
+int side_count(CellType t, int d) {
   const Table& tb = table(t);
   if (d < 0 || d > 3) return 0;
   return tb.first[d + 1] - tb.first[d];
 }
-int first_side(Topology t, int d) {
+int first_side(CellType t, int d) {
   if (d < 0 || d > 4) throw std::out_of_range("dfnkit: dimension out of range");
   return table(t).first[d];
 }
-int side_dimension(Topology t, int s) {
+int side_dimension(CellType t, int s) {
   const Table& tb = table(t);
   check_side(tb, s);
   return tb.side_dim[s];
 }
-Topology side_topology(Topology t, int s) {
+CellType side_topology(CellType t, int s) {
   const Table& tb = table(t);
   check_side(tb, s);
   if (s == tb.sides - 1) return t;
   switch (tb.side_dim[s]) {
-    case 0: return Topology::Point;
-    case 1: return Topology::Line;
-    default: return tb.offset[s + 1] - tb.offset[s] == 3 ? Topology::Triangle : Topology::Quadrilateral;
+    case 0: return CellType::Point;
+    case 1: return CellType::Line;
+    default: return tb.offset[s + 1] - tb.offset[s] == 3 ? CellType::Triangle : CellType::Quadrangle;
   }
 }
-std::span<const std::uint8_t> side_corners(Topology t, int s) {
+std::span<const std::uint8_t> side_corners(CellType t, int s) {
   const Table& tb = table(t);
   check_side(tb, s);
   return {tb.corner_list + tb.offset[s], std::size_t(tb.offset[s + 1] - tb.offset[s])};
 }
-int edge_between(Topology t, int a, int b) {
+int edge_between(CellType t, int a, int b) {
   const Table& tb = table(t);
   for (int s = tb.first[1]; s < tb.first[2]; ++s) {
     const std::uint8_t* c = tb.corner_list + tb.offset[s];
@@ -162,43 +147,16 @@ int edge_between(Topology t, int a, int b) {
   }
   return -1;
 }
-bool face_points_outward(Topology t, int f) {
+bool face_points_outward(CellType t, int f) {
   const Table& tb = table(t);
   check_side(tb, f);
   if (tb.dim != 3 || tb.side_dim[f] != 2) throw std::invalid_argument("dfnkit: not a face side of a volume");
   return tb.outward[f];
 }
-std::array<double, 3> reference_corner(Topology t, int k) {
+std::array<double, 3> reference_corner(CellType t, int k) {
   const Table& tb = table(t);
   if (k < 0 || k >= tb.corners) throw std::out_of_range("dfnkit: corner index out of range");
   return tb.ref[k];
 }
 
-Topology topology_of(io::CellType c) {
-  switch (c) {
-    case io::CellType::Point: return Topology::Point;
-    case io::CellType::Line: return Topology::Line;
-    case io::CellType::Triangle: return Topology::Triangle;
-    case io::CellType::Quadrangle: return Topology::Quadrilateral;
-    case io::CellType::Tetrahedron: return Topology::Tetrahedron;
-    case io::CellType::Hexahedron: return Topology::Hexahedron;
-    case io::CellType::Prism: return Topology::Prism;
-    case io::CellType::Pyramid: return Topology::Pyramid;
-  }
-  throw std::invalid_argument("dfnkit: unknown cell type");
-}
-io::CellType cell_type_of(Topology t) {
-  switch (t) {
-    case Topology::Point: return io::CellType::Point;
-    case Topology::Line: return io::CellType::Line;
-    case Topology::Triangle: return io::CellType::Triangle;
-    case Topology::Quadrilateral: return io::CellType::Quadrangle;
-    case Topology::Tetrahedron: return io::CellType::Tetrahedron;
-    case Topology::Pyramid: return io::CellType::Pyramid;
-    case Topology::Prism: return io::CellType::Prism;
-    case Topology::Hexahedron: return io::CellType::Hexahedron;
-  }
-  throw std::invalid_argument("dfnkit: unknown topology");
-}
-
-}  // namespace dfn::mesher
+}  // namespace dfn

@@ -1,42 +1,11 @@
-#include "dfnkit/io/mesh.h"
+#include "dfnkit/mesh/mesh.h"
 
 #include <cmath>
 #include <set>
 #include <unordered_set>
 #include <utility>
 
-namespace dfn::io {
-
-namespace {
-struct TypeInfo {
-  const char* name;
-  int dim, nodes, gmsh, vtk;
-};
-constexpr TypeInfo kInfo[kCellTypeCount] = {
-    {"point", 0, 1, 15, 1},       {"line", 1, 2, 1, 3},        {"triangle", 2, 3, 2, 5},
-    {"quadrangle", 2, 4, 3, 9},   {"tetrahedron", 3, 4, 4, 10}, {"hexahedron", 3, 8, 5, 12},
-    {"prism", 3, 6, 6, 13},       {"pyramid", 3, 5, 7, 14},
-};
-const TypeInfo& info(CellType t) { return kInfo[static_cast<int>(t)]; }
-}  // namespace
-
-int cell_dimension(CellType t) { return info(t).dim; }
-int cell_node_count(CellType t) { return info(t).nodes; }
-const char* to_string(CellType t) { return info(t).name; }
-int gmsh_type(CellType t) { return info(t).gmsh; }
-int vtk_type(CellType t) { return info(t).vtk; }
-
-bool from_gmsh_type(int gmsh, CellType& out) {
-  for (int i = 0; i < kCellTypeCount; ++i)
-    if (kInfo[i].gmsh == gmsh) return out = CellType(i), true;
-  return false;
-}
-
-bool from_vtk_type(int vtk, CellType& out) {
-  for (int i = 0; i < kCellTypeCount; ++i)
-    if (kInfo[i].vtk == vtk) return out = CellType(i), true;
-  return false;
-}
+namespace dfn {
 
 void Mesh::add_cell(CellType type, const std::int64_t* n, int physical, int entity,
                     std::int64_t tag, std::int64_t coarse_id) {
@@ -93,4 +62,4 @@ bool Mesh::is_valid(std::string* why) const {
   return true;
 }
 
-}  // namespace dfn::io
+}  // namespace dfn

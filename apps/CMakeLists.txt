@@ -1,0 +1,2 @@
+# Programs built on the libraries.
+add_subdirectory(dfnconvert)
