@@ -218,7 +218,8 @@ TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list
   std::size_t count = 0;
   for (const FractureSpec& spec : list.fractures) {
     const auto tf = Clock::now();
-    fractures.emplace_back(kernel::FracturePolygon(spec.corners));
+    // The reader's polygon, validated with the user's planarity tolerance; never rebuilt.
+    fractures.emplace_back(validated_polygon(spec));
     Fracture& f = fractures.back();
     f.index = spec.index;
     f.material_id = spec.material_id;
