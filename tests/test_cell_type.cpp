@@ -11,6 +11,7 @@
 #include "dfnkit/mesh/sides.h"
 
 using namespace dfn;
+using dfn::kernel::Point3;
 using dfn::kernel::Sign;
 
 namespace {
@@ -69,8 +70,11 @@ TEST_CASE("corner tetrahedra are positive on the reference cell, one per corner"
       for (int j = 1; j < 4; ++j) CHECK(edge_between(t, q[0], q[j]) >= 0);
       apex.insert(q[0]);
     }
-    // The pyramid's apex has four neighbours; its corner tetrahedra are the base corners'.
-    CHECK(int(apex.size()) == (t == CellType::Pyramid ? 4 : cell_node_count(t)));
+    // One per corner, except the tetrahedron (itself) and the pyramid (its apex has four
+    // neighbours: the base corners' tetrahedra cover it).
+    const int expected = t == CellType::Tetrahedron ? 1 : t == CellType::Pyramid ? 4 : cell_node_count(t);
+    CHECK(int(apex.size()) == expected);
+    CHECK(ct.count == expected);
   }
 }
 
