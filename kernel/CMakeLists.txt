@@ -12,6 +12,7 @@ add_library(dfnkit_kernel STATIC
   src/rib_plane.cpp
   src/rolodex.cpp
   src/segment_polygon.cpp
+  src/segment_triangle.cpp
   src/strings.cpp
 )
 add_library(dfnkit::kernel ALIAS dfnkit_kernel)
