@@ -7,6 +7,7 @@ add_library(dfnkit_kernel STATIC
   src/orient.cpp
   src/plane_classifier.cpp
   src/point_in_polygon.cpp
+  src/point_in_triangle.cpp
   src/polygon_intersection.cpp
   src/quality.cpp
   src/rib_plane.cpp
