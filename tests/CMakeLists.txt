@@ -25,7 +25,8 @@ function(dfnkit_add_test module)
 endfunction()
 
 foreach(module orient plane_classifier fracture_polygon point_in_polygon segment_polygon
-               rib_plane rolodex quality polygon_intersection segment_triangle point_in_triangle)
+               rib_plane rolodex quality polygon_intersection segment_triangle point_in_triangle
+               quad_diagonals)
   dfnkit_add_test(${module})
 endforeach()
 
