@@ -6,6 +6,13 @@ add_subdirectory(tetgen)
 set(_dfnkit_mesher_sources
   src/skeleton_mesh.cpp
   src/fracture_insertion.cpp
+  src/cut_ribs.cpp
+  src/intersection_points.cpp
+  src/face_refinement.cpp
+  src/sub_polygons.cpp
+  src/fracture_surface.cpp
+  src/retry_in_tetrahedra.cpp
+  src/boundary_recovery.cpp
   src/small_fracture.cpp
   src/two_scale_mesh.cpp
   src/uniform_refinement.cpp

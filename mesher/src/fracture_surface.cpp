@@ -1,0 +1,170 @@
+// Thesis 3.2.3 to 3.3.3 over a set of polyhedra: the skeleton conformed to the fracture's
+// cut through them, then Algorithm 3.3.1, MeshFractureSurface: one sub-polygon per
+// polyhedron, its faces added to the surface and the polyhedron split in two (Algorithm
+// 3.1.1), or its retry planned, or it is left out.
+#include <algorithm>
+
+#include "dfnkit/kernel/check.h"
+#include "dfnkit/kernel/error.h"
+#include "insertion_steps.h"
+
+namespace dfn::mesher::detail {
+namespace {
+
+// The cut faces of polyhedron p's shell (before refinement), and the ribs to split or snap,
+// listed once in `ribs`.
+std::vector<CutFace> shell_cut_faces(const SkeletonMesh& m, Scratch& s, Index p, std::vector<Index>& ribs,
+                                     std::vector<std::uint8_t>& rib_listed) {
+  std::vector<CutFace> out;
+  std::vector<OrientedFace> shell;
+  m.youngest_shell(p, shell);
+  for (OrientedFace o : shell) {
+    const Index g = face_of(o);
+    const Face& fc = m.face(g);
+    Index pair[2] = {kNone, kNone};
+    int k2 = 0;
+    for (int k = 0; k < fc.corner_count(); ++k) {
+      const Index r = fc.ribs[k];
+      if (s.rib_state[r] == 0) continue;
+      if (k2 < 2) pair[k2] = r;
+      ++k2;
+      if (!rib_listed[r]) {
+        rib_listed[r] = 1;
+        ribs.push_back(r);
+      }
+    }
+    DFN_ASSERT(k2 == 0 || k2 == 2, "a convex face has no or two straddling ribs");
+    if (k2 == 2) {
+      s.face_in_cut_shell[g] = 1;
+      out.push_back({g, pair[0], pair[1]});
+    }
+  }
+  return out;
+}
+
+// The cut faces of every polyhedron of `cut`, and the ribs to split or snap, sorted.
+std::vector<Index> collect_cut_faces(const SkeletonMesh& m, Scratch& s, const std::vector<Index>& cut,
+                                     std::vector<std::vector<CutFace>>& cut_faces) {
+  s.face_in_cut_shell.assign(m.face_count(), 0);
+  cut_faces.resize(cut.size());
+  std::vector<Index> ribs;
+  std::vector<std::uint8_t> rib_listed(m.rib_count(), 0);
+  for (std::size_t i = 0; i < cut.size(); ++i) cut_faces[i] = shell_cut_faces(m, s, cut[i], ribs, rib_listed);
+  std::sort(ribs.begin(), ribs.end());
+  return ribs;
+}
+
+// The triangles of a piece become faces of the mesh and of the surface; diagonals shared by
+// two triangles get one rib.
+void add_piece(SkeletonMesh& m, Fracture& f, const Piece& piece, std::vector<Index>& new_faces) {
+  std::vector<std::pair<std::pair<Index, Index>, Index>> diagonals;
+  const int n = int(piece.nodes.size());
+  for (const auto& t : piece.tris) {
+    FaceChild c;
+    c.count = 3;
+    c.nodes = {t[0], t[1], t[2], kNone};
+    Index existing[3];
+    std::array<int, 3> pending{-1, -1, -1};
+    for (int k = 0; k < 3; ++k) {
+      const Index a = t[k], b = t[(k + 1) % 3];
+      existing[k] = kNone;
+      for (int j = 0; j < n; ++j) {
+        const Index x = piece.nodes[j], y = piece.nodes[(j + 1) % n];
+        if ((x == a && y == b) || (x == b && y == a)) existing[k] = piece.ribs[j];
+      }
+      if (existing[k] != kNone) continue;
+      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+      for (const auto& d : diagonals)
+        if (d.first == key) existing[k] = d.second;
+      if (existing[k] == kNone) pending[k] = 1;
+    }
+    const Index nf = m.add_face(c, existing);
+    for (int k = 0; k < 3; ++k)
+      if (pending[k] == 1) {
+        const Index a = t[k], b = t[(k + 1) % 3];
+        diagonals.push_back({{std::min(a, b), std::max(a, b)}, m.face(nf).ribs[k]});
+      }
+    new_faces.push_back(nf);
+    f.surface.push_back(nf);
+    ++f.new_triangles;
+  }
+}
+
+// The incorporated faces (their youngest descendants) and the pieces' new triangles join the
+// surface. Returns the new faces.
+std::vector<Index> add_to_surface(SkeletonMesh& m, Fracture& f, const PolyhedronCut& cut) {
+  std::vector<Index> leaves;
+  for (Index g : cut.incorporated) {
+    leaves.clear();
+    m.youngest_faces(g, leaves);
+    f.surface.insert(f.surface.end(), leaves.begin(), leaves.end());
+    f.incorporated_faces += leaves.size();
+  }
+  std::vector<Index> new_faces;
+  for (const Piece& piece : cut.pieces) add_piece(m, f, piece, new_faces);
+  return new_faces;
+}
+
+// The polyhedra on both sides of the new surface (Algorithm 3.1.1), replacing the one cut.
+// Each new face must then separate two polyhedra: when snapping left a cut that does not (a
+// piece bounded partly by collapsed loops), refuse rather than write an invalid mesh.
+void split_polyhedron(SkeletonMesh& m, Fracture& f, Index coarse, const std::vector<Index>& new_faces) {
+  for (Index nf : new_faces)
+    for (int side = 0; side < 2; ++side) {
+      // Sides already claimed by a polyhedron assembled from another new face are skipped.
+      if (m.polyhedron_of(oriented(nf, side)) != kNone) continue;
+      try {
+        m.assemble_polyhedron(oriented(nf, side), coarse, f.index);
+      } catch (const kernel::AssertionError& e) {
+        fracture_error(f, std::string("its surface overlaps an existing face after snapping (") + e.what() +
+                              "); lower TolDist");
+      }
+    }
+  for (Index nf : new_faces)
+    if (m.face(nf).polyhedra[0] == m.face(nf).polyhedra[1])
+      fracture_error(f, "after snapping, its surface does not separate a polyhedron in coarse element " +
+                            std::to_string(coarse) + "; lower TolDist or TolAngle");
+}
+
+// A part of the cut alone would not separate its polyhedron: all of it is left out (a hole).
+void leave_out(Fracture& f, Index coarse, const PolyhedronCut& cut) {
+  f.warnings.push_back("fracture " + std::to_string(f.index) + ": its sub-polygon in coarse element " +
+                       std::to_string(coarse) + " " + cut.failure +
+                       " and is left out (lower TolDist or TolAngle to keep it)");
+  f.skipped_sub_polygons += cut.pieces.size() + cut.incorporated.size() + 1;
+}
+
+}  // namespace
+
+// Thesis 3.2.3 to 3.3.3 over the polyhedra `cut` (their straddling shell ribs are marked in
+// s.rib_state, 2 for those to cut): intersection points with TolDist and TolAngle, the faces
+// refined, and one sub-polygon per polyhedron, incorporated or triangulated and checked for
+// its dihedral angles; then the polyhedra on both sides. Nodes flagged in `on_surface` are
+// on the fracture already: a straddling rib ending there is cut at that end. With `retry`,
+// a polyhedron whose cut fails the checks is left to the caller to break down; without it,
+// such a cut is meshed anyway when it can be, else left out with a warning.
+void mesh_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>& cut, const InsertionOptions& options,
+              const std::vector<std::uint8_t>& on_surface, Retry* retry) {
+  std::vector<std::vector<CutFace>> cut_faces;
+  const std::vector<Index> ribs = collect_cut_faces(m, s, cut, cut_faces);
+  const Index first_new_node = conform_to_cut(m, f, s, f.polygon.plane(), ribs, options, &on_surface);
+  // Algorithm 3.3.1, MeshFractureSurface: one sub-polygon per intersected polyhedron.
+  for (std::size_t i = 0; i < cut.size(); ++i) {
+    const Index P = cut[i];
+    const Index coarse = m.polyhedron(P).coarse;
+    const PolyhedronCut pc = cut_sub_polygons(m, f, s, P, cut_faces[i], first_new_node, options);
+    const bool sharp = pc.failure.empty() && pc.smallest_dihedral < options.min_dihedral;
+    // Thesis 3.3.2: revert (nothing of P's cut is added yet), break P down to tetrahedra
+    // and retry there, when it can be.
+    if (retry && (sharp || !pc.failure.empty()) &&
+        plan_retry(m, f, s, P, cut_faces[i], sharp, options.tol_dist, *retry))
+      continue;
+    if (!pc.failure.empty()) {
+      leave_out(f, coarse, pc);
+      continue;
+    }
+    split_polyhedron(m, f, coarse, add_to_surface(m, f, pc));
+  }
+}
+
+}  // namespace dfn::mesher::detail

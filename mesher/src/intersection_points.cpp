@@ -1,0 +1,161 @@
+// Thesis 3.2.6: the intersection points of the cut ribs, snapped to a rib end by TolDist
+// (decided exactly) or TolAngle (a quality measure), before they become nodes.
+#include <cmath>
+
+#include "dfnkit/kernel/rib_plane.h"
+#include "insertion_steps.h"
+
+namespace dfn::mesher::detail {
+namespace {
+
+// The corner of child ch with the smallest interior angle, and that angle (radians).
+int smallest_corner(const PointAt& at, const FaceChild& ch, double& smallest) {
+  smallest = 10;
+  int corner = -1;
+  for (int k = 0; k < ch.count; ++k) {
+    const Point3& p = at(ch.nodes[k]);
+    const Point3 u = kernel::sub_inexact(at(ch.nodes[(k + ch.count - 1) % ch.count]), p);
+    const Point3 w = kernel::sub_inexact(at(ch.nodes[(k + 1) % ch.count]), p);
+    const double ang = std::atan2(kernel::norm_inexact(kernel::cross_inexact(u, w)), kernel::dot_inexact(u, w));
+    if (ang < smallest) {
+      smallest = ang;
+      corner = k;
+    }
+  }
+  return corner;
+}
+
+// The position in child ch of its candidate point nearest corner `corner`, or -1 when it has
+// only existing nodes.
+int nearest_candidate(const PointAt& at, const Scratch& s, const FaceChild& ch, int corner) {
+  int pick = -1;
+  double best = 0;
+  for (int k = 0; k < ch.count; ++k) {
+    if (ch.nodes[k] < s.candidate_base) continue;
+    const double d = kernel::distance_inexact(at(ch.nodes[k]), at(ch.nodes[corner]));
+    if (pick < 0 || d < best) {
+      pick = k;
+      best = d;
+    }
+  }
+  return pick;
+}
+
+// Snaps candidate point `id` to the nearer end of its rib, unless that moves it by more than
+// tan(TolAngle) x the rib's length: in a thin face an angle is small even far from the
+// corner, and snapping there would move the surface by up to the face's size. Returns
+// whether it snapped.
+bool snap_candidate(const SkeletonMesh& m, Fracture& f, Scratch& s, const PointAt& at, Index id, double tol_angle) {
+  const std::size_t c = std::size_t(id - s.candidate_base);
+  const Index r = s.candidate_rib[c];
+  const Index near_end = m.rib(r).nodes[s.candidate_near_source[c] ? 0 : 1];
+  const double moved = kernel::distance_inexact(at(id), m.node(near_end));
+  const double length = kernel::distance_inexact(m.node(m.rib(r).nodes[0]), m.node(m.rib(r).nodes[1]));
+  if (moved > std::tan(tol_angle) * length) return false;
+  s.rib_point[r] = near_end;
+  s.rib_new[r] = 0;
+  ++f.angle_snaps;
+  return true;
+}
+
+// One TolAngle snap in the children of face g, if any child needs one: whether it snapped.
+bool snap_in_face(const SkeletonMesh& m, Fracture& f, Scratch& s, Index g, double tol_angle,
+                  std::vector<Index>& loop, std::vector<std::uint8_t>& on_edge) {
+  const PointAt at{m, &s};
+  int ca, cb;
+  if (!face_cut_loop(m, s, g, loop, on_edge, ca, cb)) return false;
+  for (const FaceChild& ch : split_face_with(at, loop, on_edge, ca, cb)) {
+    double smallest;
+    const int corner = smallest_corner(at, ch, smallest);
+    if (smallest >= tol_angle) continue;
+    const int pick = nearest_candidate(at, s, ch, corner);
+    if (pick < 0) continue;  // only existing nodes: nothing may move
+    if (snap_candidate(m, f, s, at, ch.nodes[pick], tol_angle)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+// Thesis 3.2.6, TolDist: what an intersection point becomes, on rib r: the nearer end when
+// within tolerance (decided exactly), or when rounding lands on an end; else a candidate
+// point, which TolAngle may still snap before it becomes a node.
+void decide_intersection_points(SkeletonMesh& m, const kernel::PlaneClassifier& plane, Scratch& s,
+                                const std::vector<Index>& ribs, double tol,
+                                const std::vector<std::uint8_t>* on_surface) {
+  s.rib_point.assign(m.rib_count(), kNone);
+  s.rib_new.assign(m.rib_count(), 0);
+  s.candidate_base = Index(m.node_count());
+  s.candidate_point.clear();
+  s.candidate_rib.clear();
+  s.candidate_near_source.clear();
+  for (Index r : ribs) {
+    const Index a = m.rib(r).nodes[0], b = m.rib(r).nodes[1];
+    // An end already on the fracture is the intersection point.
+    if (on_surface && !on_surface->empty() && ((*on_surface)[a] || (*on_surface)[b])) {
+      s.rib_point[r] = (*on_surface)[a] ? a : b;
+      continue;
+    }
+    const Point3 A = m.node(a), B = m.node(b);
+    const auto snap = kernel::snap_rib_to_plane(plane, A, B, tol);
+    const auto& q = snap.query;
+    Index node = kNone;
+    const bool a_close = q.source_distance_vs_tol != kernel::Comparison::Larger;
+    const bool b_close = q.target_distance_vs_tol != kernel::Comparison::Larger;
+    if (a_close && (q.nearer != kernel::NearerEnd::Target || !b_close)) node = a;
+    else if (b_close) node = b;
+    if (node == kNone) {
+      const Point3 x = snap.point;
+      if (x == A) node = a;
+      else if (x == B) node = b;
+      else {
+        node = s.candidate_base + Index(s.candidate_point.size());
+        s.candidate_point.push_back(x);
+        s.candidate_rib.push_back(r);
+        s.candidate_near_source.push_back(q.nearer != kernel::NearerEnd::Target);
+        s.rib_new[r] = 1;
+      }
+    }
+    s.rib_point[r] = node;
+  }
+}
+
+// Thesis 3.2.6, TolAngle: while a child of an intersected face would have an interior angle
+// below tol_angle, the candidate point of that child nearest the small angle snaps to the
+// nearer end of its rib, unless that moves it by more than tan(tol_angle) x the rib's length.
+// Snapping on a rib changes every face around it, so faces are revisited (from the first)
+// until none changes; each snap moves a point from a rib to a node, so it ends. Angles are
+// quality measures (rounded); the topology stays decided by exact predicates.
+void impose_tol_angle(const SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>& faces,
+                      double tol_angle) {
+  if (tol_angle <= 0 || s.candidate_point.empty()) return;
+  std::vector<Index> loop;
+  std::vector<std::uint8_t> on_edge;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (Index g : faces)
+      if (snap_in_face(m, f, s, g, tol_angle, loop, on_edge)) {
+        changed = true;
+        break;
+      }
+  }
+}
+
+// The candidates still standing become nodes and split their ribs.
+void create_intersection_nodes(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>& ribs) {
+  for (Index r : ribs) {
+    if (!s.rib_new[r]) {
+      ++f.snapped_points;
+      continue;
+    }
+    const std::size_t k = std::size_t(s.rib_point[r] - s.candidate_base);
+    const Index node = m.add_node(s.candidate_point[k]);
+    m.split_rib(r, node);
+    s.rib_point[r] = node;
+    ++f.split_ribs;
+  }
+  s.candidate_base = Index(m.node_count());
+  s.candidate_point.clear();
+}
+
+}  // namespace dfn::mesher::detail
