@@ -9,32 +9,19 @@
 
 #include "dfnkit/kernel/error.h"
 #include "dfnkit/kernel/orient.h"
+#include "dfnkit/kernel/point_in_triangle.h"
+#include "dfnkit/kernel/segment_triangle.h"
+#include "insertion_steps.h"
 
 namespace dfn::mesher {
 namespace {
 
 using kernel::Point3;
 using kernel::Sign;
-using kernel::orient2d;
 using kernel::orient3d;
 
 // A shell triangle, oriented so that its right-hand normal points out of the polyhedron.
 using Tri = std::array<Index, 3>;
-
-// Exactly: does q, coplanar with the non-degenerate triangle (a, b, c), lie in it (closed)?
-bool coplanar_in_triangle(const Point3& a, const Point3& b, const Point3& c, const Point3& q) {
-  for (int axis = 0; axis < 3; ++axis) {
-    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-    const Sign t = orient2d(a[u], a[v], b[u], b[v], c[u], c[v]);
-    if (t == Sign::Zero) continue;  // the triangle projects to a segment along this axis
-    const Sign s1 = orient2d(a[u], a[v], b[u], b[v], q[u], q[v]);
-    const Sign s2 = orient2d(b[u], b[v], c[u], c[v], q[u], q[v]);
-    const Sign s3 = orient2d(c[u], c[v], a[u], a[v], q[u], q[v]);
-    const Sign bad = kernel::opposite(t);
-    return s1 != bad && s2 != bad && s3 != bad;
-  }
-  return false;  // a flat triangle (not in a valid shell)
-}
 
 // Ray directions: fixed generic ones, then a deterministic pseudo-random sequence.
 Point3 direction(int k) {
@@ -66,7 +53,9 @@ PointLocation parity_location(const SkeletonMesh& m, const std::vector<Tri>& tri
   // On the shell?
   for (const Tri& t : tris) {
     const Point3 &a = m.node(t[0]), &b = m.node(t[1]), &c = m.node(t[2]);
-    if (orient3d(a, b, c, q) == Sign::Zero && coplanar_in_triangle(a, b, c, q)) return PointLocation::Boundary;
+    if (orient3d(a, b, c, q) == Sign::Zero &&
+        kernel::locate_in_triangle(a, b, c, q).where != kernel::PolygonLocation::Outside)
+      return PointLocation::Boundary;
   }
   // A length that takes the segment's end beyond the bounding box along every direction
   // whose largest component is at least 1/2 (shorter directions are skipped).
@@ -82,19 +71,16 @@ PointLocation parity_location(const SkeletonMesh& m, const std::vector<Tri>& tri
     bool degenerate = false, inside = false;
     for (const Tri& t : tris) {
       const Point3 &a = m.node(t[0]), &b = m.node(t[1]), &c = m.node(t[2]);
-      const Sign sq = orient3d(a, b, c, q), sr = orient3d(a, b, c, r);
-      if (sq == Sign::Zero && sr == Sign::Zero) {
+      const kernel::SegmentCrossing x = kernel::segment_crosses_triangle(q, r, a, b, c);
+      if (x.kind == kernel::CrossingKind::Coplanar) {
         degenerate = true;  // the segment lies in the triangle's plane
         break;
       }
       // q in the plane (but not in the triangle: tested above) or r in it (r is outside the
       // bounding box, so not in the triangle): the segment touches the plane off the triangle.
-      if (sq == Sign::Zero || sr == Sign::Zero || sq == sr) continue;
-      const Sign s1 = orient3d(q, r, a, b), s2 = orient3d(q, r, b, c), s3 = orient3d(q, r, c, a);
-      const bool pos = s1 == Sign::Positive || s2 == Sign::Positive || s3 == Sign::Positive;
-      const bool neg = s1 == Sign::Negative || s2 == Sign::Negative || s3 == Sign::Negative;
-      if (pos && neg) continue;  // the line passes beside the triangle
-      if (s1 == Sign::Zero || s2 == Sign::Zero || s3 == Sign::Zero) {
+      if (x.source_side == kernel::Side::On || x.target_side == kernel::Side::On) continue;
+      if (x.kind == kernel::CrossingKind::None) continue;  // the line passes beside the triangle
+      if (x.kind != kernel::CrossingKind::Interior) {
         degenerate = true;  // through an edge or a vertex
         break;
       }
@@ -169,29 +155,20 @@ std::vector<Index> small_fracture_polyhedra(const SkeletonMesh& m, Fracture& f, 
                          "left out (use limit recovered or extended to mesh it)");
     return {};
   }
-  std::vector<std::uint8_t> face_seen(m.face_count(), 0), polyhedron_seen(m.polyhedron_count(), 0);
+  std::vector<std::uint8_t> polyhedron_seen(m.polyhedron_count(), 0);
   std::vector<Index> touched, around;
   // Polyhedra on both sides of the faces the polygon's edges meet; and, for point location,
   // every polyhedron around a straddling rib.
-  for (Index r = 0; r < Index(rib_state.size()); ++r) {
-    if (rib_state[r] == 0) continue;
-    const Card first = m.rib(r).first_card;
-    Card c = first;
-    do {
-      const Index g = face_of_card(c);
-      c = m.next_card(c);
-      if (face_seen[g]) continue;
-      face_seen[g] = 1;
-      const Face& fc = m.face(g);
+  for (Index g : detail::faces_around(m, detail::straddling_ribs(rib_state))) {
+    const Face& fc = m.face(g);
+    for (Index p : fc.polyhedra)
+      if (p >= 0 && !polyhedron_seen[p]) {
+        polyhedron_seen[p] = 1;
+        around.push_back(p);
+      }
+    if (edge_crosses_face(fc))
       for (Index p : fc.polyhedra)
-        if (p >= 0 && !polyhedron_seen[p]) {
-          polyhedron_seen[p] = 1;
-          around.push_back(p);
-        }
-      if (edge_crosses_face(fc))
-        for (Index p : fc.polyhedra)
-          if (p >= 0) touched.push_back(p);
-    } while (c != first);
+        if (p >= 0) touched.push_back(p);
   }
   if (touched.empty() && !around.empty()) {
     // No face met: the polygon lies inside one polyhedron's closure, or outside the mesh.
