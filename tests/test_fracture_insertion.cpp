@@ -51,7 +51,7 @@ double surface_area(const SkeletonMesh& sk, const Fracture& f) {
   return a;
 }
 
-Fracture square_at_z(int index, double z, double lo, double hi, io::FractureLimit limit) {
+Fracture square_at_z(int index, double z, double lo, double hi, FractureLimit limit) {
   Fracture f(kernel::FracturePolygon({{lo, lo, z}, {hi, lo, z}, {hi, hi, z}, {lo, hi, z}}));
   f.index = index;
   f.limit = limit;
@@ -138,7 +138,7 @@ TEST_CASE("split_face: every split pattern of a quadrilateral and a triangle til
 }
 
 TEST_CASE("a horizontal fracture through the lower layer of a 2x2x2 box") {
-  for (auto limit : {io::FractureLimit::Extended, io::FractureLimit::Truncated}) {
+  for (auto limit : {FractureLimit::Extended, FractureLimit::Truncated}) {
     SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
     Fracture f = square_at_z(0, 0.3, -0.5, 1.5, limit);
     insert_fracture(sk, f, {});
@@ -175,7 +175,7 @@ TEST_CASE("a fracture on skeleton faces is incorporated, exactly or by snapping"
     INFO("z = " << z);
     SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
     const std::size_t faces_before = sk.face_count();
-    Fracture f = square_at_z(0, z, -0.5, 1.5, io::FractureLimit::Extended);
+    Fracture f = square_at_z(0, z, -0.5, 1.5, FractureLimit::Extended);
     insert_fracture(sk, f, InsertionOptions{1e-4});
     CHECK(f.split_ribs == 0);
     CHECK(f.new_triangles == 0);
@@ -192,7 +192,7 @@ TEST_CASE("a fracture on skeleton faces is incorporated, exactly or by snapping"
 
 TEST_CASE("a small tolerance keeps a near-face fracture as its own surface") {
   SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
-  Fracture f = square_at_z(0, 0.5 + 1e-6, -0.5, 1.5, io::FractureLimit::Extended);
+  Fracture f = square_at_z(0, 0.5 + 1e-6, -0.5, 1.5, FractureLimit::Extended);
   insert_fracture(sk, f, InsertionOptions{1e-9});
   CHECK(f.split_ribs == 9);
   CHECK(f.new_triangles == 8);
@@ -203,12 +203,12 @@ TEST_CASE("a small tolerance keeps a near-face fracture as its own surface") {
 TEST_CASE("truncated and extended limits of a fracture inside the box") {
   // The square [0.3, 0.7]^2 at z = 0.35 in a 4x4x4 box of cells 0.25 wide: it crosses the
   // vertical ribs at x, y in {0.5} only... and cuts cells (1..2, 1..2, 1).
-  for (auto limit : {io::FractureLimit::Extended, io::FractureLimit::Truncated}) {
+  for (auto limit : {FractureLimit::Extended, FractureLimit::Truncated}) {
     SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 4, 4, 4);
     Fracture f = square_at_z(0, 0.35, 0.3, 0.7, limit);
     insert_fracture(sk, f, {});
     CHECK(f.in_bounds_ribs == 1);  // only the rib at (0.5, 0.5)
-    if (limit == io::FractureLimit::Extended) {
+    if (limit == FractureLimit::Extended) {
       CHECK(f.cut_polyhedra == 4);
       CHECK(surface_area(sk, f) == Approx(0.25).epsilon(1e-14));  // four whole cell sections
     } else {
@@ -229,7 +229,7 @@ TEST_CASE("tilted triangle of the thesis' Table 4.1 in boxes of every cell type"
     spec.type = type;
     SkeletonMesh sk = SkeletonMesh::from_coarse_mesh(io::generate_box(spec));
     Fracture f(kernel::FracturePolygon({{1.05, 1.15, -1.2}, {-1.1, 1.05, 1.05}, {1.05, -1.2, 1.15}}));
-    f.limit = io::FractureLimit::Extended;
+    f.limit = FractureLimit::Extended;
     insert_fracture(sk, f, InsertionOptions{1e-4});
     CHECK(f.cut_polyhedra > 0);
     CHECK(f.new_triangles + f.incorporated_faces > 0);
@@ -243,14 +243,14 @@ TEST_CASE("tilted triangle of the thesis' Table 4.1 in boxes of every cell type"
 
 TEST_CASE("two crossing fractures and a third through existing nodes") {
   SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 3, 3, 3);
-  Fracture a = square_at_z(0, 0.4, -0.5, 1.5, io::FractureLimit::Extended);
+  Fracture a = square_at_z(0, 0.4, -0.5, 1.5, FractureLimit::Extended);
   Fracture b(kernel::FracturePolygon({{0.45, -0.5, -0.5}, {0.45, 1.5, -0.5}, {0.45, 1.5, 1.5}, {0.45, -0.5, 1.5}}));
   b.index = 1;
-  b.limit = io::FractureLimit::Extended;
+  b.limit = FractureLimit::Extended;
   // Diagonal plane x = y passes through nodes and along ribs of the grid.
   Fracture c(kernel::FracturePolygon({{-0.5, -0.5, -0.5}, {1.5, 1.5, -0.5}, {1.5, 1.5, 1.5}, {-0.5, -0.5, 1.5}}));
   c.index = 2;
-  c.limit = io::FractureLimit::Extended;
+  c.limit = FractureLimit::Extended;
   insert_fracture(sk, a, {});
   require_valid(sk);
   insert_fracture(sk, b, {});
@@ -270,7 +270,7 @@ TEST_CASE("a truncated fracture crossing no rib is left out with a warning") {
   // (Extended and recovered ones are meshed: see the small-fracture cases at the end.)
   SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
   const std::size_t nodes = sk.node_count(), faces = sk.face_count();
-  Fracture f = square_at_z(3, 0.3, 0.1, 0.2, io::FractureLimit::Truncated);
+  Fracture f = square_at_z(3, 0.3, 0.1, 0.2, FractureLimit::Truncated);
   insert_fracture(sk, f, {});
   CHECK(f.surface.empty());
   CHECK(f.no_rib_crossing);
@@ -288,7 +288,7 @@ TEST_CASE("recovered limits cut the extended surface back to the polygon") {
   // The square [0.3, 0.7]^2 at z = 0.35 in a 4x4x4 box: extended, it covers the four cell
   // sections [0.25, 0.75]^2 (area 0.25); recovered, exactly the square (area 0.16).
   SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 4, 4, 4);
-  Fracture f = square_at_z(0, 0.35, 0.3, 0.7, io::FractureLimit::Recovered);
+  Fracture f = square_at_z(0, 0.35, 0.3, 0.7, FractureLimit::Recovered);
   insert_fracture(sk, f, InsertionOptions{1e-9, 1e-9});
   CHECK(surface_area(sk, f) == Approx(0.16).epsilon(1e-12));
   std::vector<Index> leaves;
@@ -305,7 +305,7 @@ TEST_CASE("recovered limits cut the extended surface back to the polygon") {
   // A tilted triangle: the recovered surface's area is the triangle's part inside the box.
   SkeletonMesh sk2 = box_skeleton(io::CellType::Hexahedron, 4, 4, 4);
   Fracture t(kernel::FracturePolygon({{0.2, 0.2, 0.3}, {0.8, 0.25, 0.4}, {0.3, 0.8, 0.7}}));
-  t.limit = io::FractureLimit::Recovered;
+  t.limit = FractureLimit::Recovered;
   insert_fracture(sk2, t, InsertionOptions{1e-9, 1e-9});
   const Point3 u = kernel::sub_inexact({0.8, 0.25, 0.4}, {0.2, 0.2, 0.3});
   const Point3 w = kernel::sub_inexact({0.3, 0.8, 0.7}, {0.2, 0.2, 0.3});
@@ -328,7 +328,7 @@ TEST_CASE("TolAngle: no refined face keeps an angle below it at a new node, snap
     const std::size_t nodes_before = sk.node_count();
     const std::size_t faces_before = sk.face_count();
     Fracture f{kernel::FracturePolygon(tri)};
-    f.limit = io::FractureLimit::Extended;
+    f.limit = FractureLimit::Extended;
     insert_fracture(sk, f, InsertionOptions{1e-9, tol_angle});
     require_valid(sk);
     if (tol_angle == 0) {
@@ -412,7 +412,7 @@ TEST_CASE("thesis 3.3.2: a cut that snapping makes unmeshable is meshed again in
     INFO("retry " << retry);
     SkeletonMesh sk = box_skeleton(io::CellType::Pyramid, 1, 1, 2);
     Fracture f{kernel::FracturePolygon(tri)};
-    f.limit = io::FractureLimit::Extended;
+    f.limit = FractureLimit::Extended;
     InsertionOptions o;
     o.tol_dist = 0.1;
     o.tol_angle = 0;
@@ -445,7 +445,7 @@ TEST_CASE("thesis 3.3.2: MinDihedral breaks down the polyhedra whose cut is shar
     INFO("min_dihedral " << (sharp ? 0.3 : 0.0));
     SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
     Fracture f{kernel::FracturePolygon(quad)};
-    f.limit = io::FractureLimit::Extended;
+    f.limit = FractureLimit::Extended;
     InsertionOptions o;
     o.min_dihedral = sharp ? 0.3 : 0.0;
     insert_fracture(sk, f, o);
@@ -509,7 +509,7 @@ void require_surface_within(const SkeletonMesh& sk, const Fracture& f, const std
   }
 }
 
-Fracture polygon_fracture(int index, std::vector<Point3> c, io::FractureLimit limit) {
+Fracture polygon_fracture(int index, std::vector<Point3> c, FractureLimit limit) {
   Fracture f{kernel::FracturePolygon(std::move(c))};
   f.index = index;
   f.limit = limit;
@@ -566,7 +566,7 @@ TEST_CASE("a small triangle inside one hexahedron: extended takes the cell's sec
   // vertical ribs at heights 0.15 to 0.275, and the triangle crosses no rib.
   const std::vector<Point3> tri{{0.1, 0.1, 0.175}, {0.4, 0.15, 0.2125}, {0.2, 0.4, 0.23}};
   const double section = 0.25 * std::sqrt(1 + 0.01 + 0.0225);
-  for (auto limit : {io::FractureLimit::Extended, io::FractureLimit::Recovered}) {
+  for (auto limit : {FractureLimit::Extended, FractureLimit::Recovered}) {
     INFO(int(limit));
     SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
     Fracture f = polygon_fracture(7, tri, limit);
@@ -578,7 +578,7 @@ TEST_CASE("a small triangle inside one hexahedron: extended takes the cell's sec
     CHECK(f.cut_polyhedra == 1);
     CHECK(f.warnings.empty());
     CHECK(total_volume(sk) == Approx(1.0).epsilon(1e-13));
-    if (limit == io::FractureLimit::Extended) {
+    if (limit == FractureLimit::Extended) {
       CHECK(f.split_ribs == 4);
       CHECK(alive(sk) == 9);
       CHECK(surface_area(sk, f) == Approx(section).epsilon(1e-12));
@@ -593,7 +593,7 @@ TEST_CASE("a small polygon across the face between two cells, crossing no rib") 
   // At z = 0.3, x in [0.4, 0.6], y in [0.1, 0.2]: its edges cross the face x = 0.5 between
   // cells (0, 0, 0) and (1, 0, 0), away from that face's ribs.
   const std::vector<Point3> quad{{0.4, 0.1, 0.3}, {0.6, 0.1, 0.3}, {0.6, 0.2, 0.3}, {0.4, 0.2, 0.3}};
-  for (auto limit : {io::FractureLimit::Extended, io::FractureLimit::Recovered}) {
+  for (auto limit : {FractureLimit::Extended, FractureLimit::Recovered}) {
     INFO(int(limit));
     SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
     Fracture f = polygon_fracture(1, quad, limit);
@@ -603,7 +603,7 @@ TEST_CASE("a small polygon across the face between two cells, crossing no rib") 
     CHECK(f.cut_polyhedra == 2);
     CHECK(f.warnings.empty());
     CHECK(total_volume(sk) == Approx(1.0).epsilon(1e-13));
-    if (limit == io::FractureLimit::Extended) {
+    if (limit == FractureLimit::Extended) {
       CHECK(f.split_ribs == 6);
       CHECK(alive(sk) == 10);
       CHECK(surface_area(sk, f) == Approx(0.5).epsilon(1e-13));
@@ -618,7 +618,7 @@ TEST_CASE("a small polygon in the plane of a face, inside it: that face is incor
   // z = 0.5 is the face between the layers; nodes on the plane count as below, so the upper
   // cell's section is its bottom face. The polygon touches no face's interior elsewhere.
   const std::vector<Point3> quad{{0.1, 0.1, 0.5}, {0.2, 0.1, 0.5}, {0.2, 0.2, 0.5}, {0.1, 0.2, 0.5}};
-  for (auto limit : {io::FractureLimit::Extended, io::FractureLimit::Recovered}) {
+  for (auto limit : {FractureLimit::Extended, FractureLimit::Recovered}) {
     INFO(int(limit));
     SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
     Fracture f = polygon_fracture(2, quad, limit);
@@ -630,7 +630,7 @@ TEST_CASE("a small polygon in the plane of a face, inside it: that face is incor
     CHECK(f.incorporated_faces == 1);
     CHECK(f.warnings.empty());
     CHECK(alive(sk) == 8);
-    if (limit == io::FractureLimit::Extended) {
+    if (limit == FractureLimit::Extended) {
       CHECK(f.split_ribs == 0);
       CHECK(surface_area(sk, f) == Approx(0.25).epsilon(1e-13));
     } else {
@@ -642,7 +642,7 @@ TEST_CASE("a small polygon in the plane of a face, inside it: that face is incor
 
 TEST_CASE("a small tilted triangle inside a tetrahedron, prism or pyramid cell") {
   for (auto type : {io::CellType::Tetrahedron, io::CellType::Prism, io::CellType::Pyramid}) {
-    for (auto limit : {io::FractureLimit::Extended, io::FractureLimit::Recovered}) {
+    for (auto limit : {FractureLimit::Extended, FractureLimit::Recovered}) {
       INFO(int(type) << " limit " << int(limit));
       SkeletonMesh sk = box_skeleton(type, 2, 2, 2);
       const std::size_t alive_before = alive(sk);
@@ -666,7 +666,7 @@ TEST_CASE("a small tilted triangle inside a tetrahedron, prism or pyramid cell")
       CHECK(alive(sk) == alive_before + 1);
       CHECK(total_volume(sk) == Approx(1.0).epsilon(1e-13));
       const double area = surface_area(sk, f);
-      if (limit == io::FractureLimit::Extended) CHECK(area > 10 * polygon_area(tri));
+      if (limit == FractureLimit::Extended) CHECK(area > 10 * polygon_area(tri));
       else CHECK(area == Approx(polygon_area(tri)).epsilon(1e-8));
       // The surface lies in coarse element 3: both its sides are pieces of it.
       std::vector<Index> leaves;
@@ -682,7 +682,7 @@ TEST_CASE("a fracture crossing no rib outside the mesh, or whose plane misses it
     INFO("z = " << z);
     SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
     const std::size_t nodes = sk.node_count();
-    Fracture f = polygon_fracture(4, {{2.0, 0.1, z}, {2.1, 0.1, z}, {2.05, 0.2, z}}, io::FractureLimit::Extended);
+    Fracture f = polygon_fracture(4, {{2.0, 0.1, z}, {2.1, 0.1, z}, {2.05, 0.2, z}}, FractureLimit::Extended);
     insert_fracture(sk, f, {});
     CHECK(f.no_rib_crossing);
     CHECK(f.surface.empty());
@@ -698,8 +698,8 @@ TEST_CASE("two small fractures in one cell, the second in a piece the first made
   // a (z = 0.2) splits cell (0, 0, 0) in two; b (x = 0.2, above a) lies in the upper piece,
   // whose shell has a's refined faces, and crosses none of their ribs.
   SkeletonMesh sk = box_skeleton(io::CellType::Hexahedron, 2, 2, 2);
-  Fracture a = polygon_fracture(0, {{0.1, 0.1, 0.2}, {0.4, 0.1, 0.2}, {0.25, 0.4, 0.2}}, io::FractureLimit::Recovered);
-  Fracture b = polygon_fracture(1, {{0.2, 0.15, 0.25}, {0.2, 0.35, 0.25}, {0.2, 0.25, 0.45}}, io::FractureLimit::Recovered);
+  Fracture a = polygon_fracture(0, {{0.1, 0.1, 0.2}, {0.4, 0.1, 0.2}, {0.25, 0.4, 0.2}}, FractureLimit::Recovered);
+  Fracture b = polygon_fracture(1, {{0.2, 0.15, 0.25}, {0.2, 0.35, 0.25}, {0.2, 0.25, 0.45}}, FractureLimit::Recovered);
   insert_fracture(sk, a, InsertionOptions{1e-9, 1e-9});
   require_valid(sk);
   insert_fracture(sk, b, InsertionOptions{1e-9, 1e-9});
