@@ -7,11 +7,14 @@ add_library(dfnkit_kernel STATIC
   src/orient.cpp
   src/plane_classifier.cpp
   src/point_in_polygon.cpp
+  src/point_in_triangle.cpp
   src/polygon_intersection.cpp
+  src/quad_diagonals.cpp
   src/quality.cpp
   src/rib_plane.cpp
   src/rolodex.cpp
   src/segment_polygon.cpp
+  src/segment_triangle.cpp
   src/strings.cpp
 )
 add_library(dfnkit::kernel ALIAS dfnkit_kernel)
