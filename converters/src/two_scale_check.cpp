@@ -18,7 +18,9 @@
 #include "dfnkit/kernel/error.h"
 #include "dfnkit/kernel/fracture_polygon.h"
 #include "dfnkit/kernel/orient.h"
+#include "dfnkit/kernel/quality.h"
 #include "dfnkit/kernel/rolodex.h"
+#include "dfnkit/mesh/cell_type.h"
 
 namespace dfn::io {
 
@@ -63,27 +65,9 @@ using Edge = std::pair<i64, i64>;  // sorted node indices
 constexpr u32 kNoNeighbour = 0xFFFFFFFFu;  // a boundary face
 constexpr u32 kManyNeighbours = 0xFFFFFFFEu;  // a face of three or more tetrahedra
 
-// Faces of a tetrahedron in Gmsh node order, outward for a positive one; its edges.
-constexpr int kTetFace[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+// Faces of a tetrahedron in Gmsh node order, outward for a positive one (the model's table); its edges.
+const FaceTable& kTetFaces = outward_faces(CellType::Tetrahedron);
 constexpr int kTetEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-
-// Outward faces (cyclic node order) of the coarse 3D types; -1 pads triangles.
-struct FaceTable {
-  int count;
-  int nodes[6][4];
-};
-const FaceTable& faces_of(CellType t) {
-  static const FaceTable tet{4, {{0, 2, 1, -1}, {0, 1, 3, -1}, {0, 3, 2, -1}, {1, 2, 3, -1}}};
-  static const FaceTable hex{6, {{0, 3, 2, 1}, {0, 1, 5, 4}, {0, 4, 7, 3}, {1, 2, 6, 5}, {2, 3, 7, 6}, {4, 5, 6, 7}}};
-  static const FaceTable prism{5, {{0, 2, 1, -1}, {3, 4, 5, -1}, {0, 1, 4, 3}, {0, 3, 5, 2}, {1, 2, 5, 4}}};
-  static const FaceTable pyramid{5, {{0, 3, 2, 1}, {0, 1, 4, -1}, {1, 2, 4, -1}, {2, 3, 4, -1}, {3, 0, 4, -1}}};
-  switch (t) {
-    case CellType::Tetrahedron: return tet;
-    case CellType::Hexahedron: return hex;
-    case CellType::Prism: return prism;
-    default: return pyramid;
-  }
-}
 
 std::string num(double v) {
   char buf[32];
@@ -108,13 +92,6 @@ std::array<i64, 3> sorted3(i64 a, i64 b, i64 c) {
   return {a, b, c};
 }
 Edge edge(i64 a, i64 b) { return a < b ? Edge{a, b} : Edge{b, a}; }
-
-double tet_volume(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
-  using dfn::kernel::cross_inexact;
-  using dfn::kernel::dot_inexact;
-  using dfn::kernel::sub_inexact;
-  return dot_inexact(sub_inexact(b, a), cross_inexact(sub_inexact(c, a), sub_inexact(d, a))) / 6;
-}
 
 // Problem lines, at most `limit` per kind; the counts live in the report.
 class Problems {
@@ -347,11 +324,11 @@ CoarseMesh prepare_coarse(const Mesh& coarse, TwoScaleCheckReport& r, Problems& 
   for (std::size_t k = 0; k < K; ++k) {
     const std::size_t c = std::size_t(cm.cells[k]);
     const i64* n = coarse.cell(c);
-    const FaceTable& ft = faces_of(coarse.cell_types[c]);
+    const FaceTable& ft = outward_faces(coarse.cell_types[c]);
     const Point3& o = P(n[0]);
     for (int f = 0; f < ft.count; ++f) {
       CoarseFace face;
-      face.count = ft.nodes[f][3] < 0 ? 3 : 4;
+      face.count = ft.size(f);
       for (int j = 0; j < face.count; ++j) face.corners[std::size_t(j)] = n[ft.nodes[f][j]];
       const auto& q = face.corners;
       std::array<std::array<i64, 3>, 2> vol_tris{};  // triangles for the volume sum
@@ -385,7 +362,7 @@ CoarseMesh prepare_coarse(const Mesh& coarse, TwoScaleCheckReport& r, Problems& 
       }
       for (int t = 0; t < vol_count; ++t) {
         const auto& v = vol_tris[std::size_t(t)];
-        cm.volume[k] += tet_volume(o, P(v[0]), P(v[1]), P(v[2]));
+        cm.volume[k] += dfn::kernel::tetrahedron_volume_inexact(o, P(v[0]), P(v[1]), P(v[2]));
       }
       Key key{{-1, -1, -1, -1}, cm.faces.size()};
       for (int j = 0; j < face.count; ++j) key.nodes[std::size_t(j)] = face.corners[std::size_t(j)];
@@ -494,7 +471,7 @@ TwoScaleCheckReport check_two_scale_mesh(const Mesh& fine, const TwoScaleCheckOp
                                        std::to_string(fine.cell_entity[c]) + ")");
     }
     const Point3& a = P(n[0]);
-    r.fine_volume += tet_volume(a, P(n[1]), P(n[2]), P(n[3]));
+    r.fine_volume += dfn::kernel::tetrahedron_volume_inexact(a, P(n[1]), P(n[2]), P(n[3]));
   }
 
   // (b) faces: bucket by smallest node, sort buckets, pair up.
@@ -504,7 +481,10 @@ TwoScaleCheckReport check_two_scale_mesh(const Mesh& fine, const TwoScaleCheckOp
     fx.offsets.assign(N + 1, 0);
     for (std::size_t t = 0; t < T; ++t) {
       const i64* n = fine.cell(std::size_t(tets[t]));
-      for (const auto& f : kTetFace) ++fx.offsets[std::size_t(sorted3(n[f[0]], n[f[1]], n[f[2]])[0]) + 1];
+      for (int l = 0; l < 4; ++l) {
+        const int* f = kTetFaces.nodes[l];
+        ++fx.offsets[std::size_t(sorted3(n[f[0]], n[f[1]], n[f[2]])[0]) + 1];
+      }
     }
     for (std::size_t i = 0; i < N; ++i) fx.offsets[i + 1] += fx.offsets[i];
     fx.recs.resize(4 * T);
@@ -512,7 +492,7 @@ TwoScaleCheckReport check_two_scale_mesh(const Mesh& fine, const TwoScaleCheckOp
     for (std::size_t t = 0; t < T; ++t) {
       const i64* n = fine.cell(std::size_t(tets[t]));
       for (int l = 0; l < 4; ++l) {
-        const auto s = sorted3(n[kTetFace[l][0]], n[kTetFace[l][1]], n[kTetFace[l][2]]);
+        const auto s = sorted3(n[kTetFaces.nodes[l][0]], n[kTetFaces.nodes[l][1]], n[kTetFaces.nodes[l][2]]);
         fx.recs[pos[std::size_t(s[0])]++] = {u32(s[1]), u32(s[2]), u32(4 * t + std::size_t(l))};
       }
     }
@@ -555,7 +535,7 @@ TwoScaleCheckReport check_two_scale_mesh(const Mesh& fine, const TwoScaleCheckOp
     for (std::size_t f = 0; f < 4 * T; ++f) {
       if (fx.neighbour[f] != kNoNeighbour) continue;
       const i64* n = fine.cell(std::size_t(tets[f / 4]));
-      const int* l = kTetFace[f % 4];
+      const int* l = kTetFaces.nodes[f % 4];
       for (int k = 0; k < 3; ++k) {
         const i64 a = n[l[k]], b = n[l[(k + 1) % 3]], p = n[l[(k + 2) % 3]];
         be.push_back({std::min(a, b), std::max(a, b), a, b, p, u32(f)});
@@ -612,7 +592,7 @@ TwoScaleCheckReport check_two_scale_mesh(const Mesh& fine, const TwoScaleCheckOp
         continue;
       }
       ++fine_count[std::size_t(k)];
-      fine_volume[std::size_t(k)] += tet_volume(P(n[0]), P(n[1]), P(n[2]), P(n[3]));
+      fine_volume[std::size_t(k)] += dfn::kernel::tetrahedron_volume_inexact(P(n[0]), P(n[1]), P(n[2]), P(n[3]));
       for (int v = 0; v < 4; ++v) {
         if (last_checked[std::size_t(n[v])] == k) continue;
         last_checked[std::size_t(n[v])] = k;
@@ -655,7 +635,7 @@ TwoScaleCheckReport check_two_scale_mesh(const Mesh& fine, const TwoScaleCheckOp
       const i64 k = coarse_id[f / 4];
       if (k < 0 || std::size_t(k) >= K) continue;
       const i64* n = fine.cell(std::size_t(tets[f / 4]));
-      const int* l = kTetFace[f % 4];
+      const int* l = kTetFaces.nodes[f % 4];
       const Point3 q[3] = {P(n[l[0]]), P(n[l[1]]), P(n[l[2]])};
       bool found = false;
       for (std::size_t cf = cm->face_offsets[std::size_t(k)]; cf < cm->face_offsets[std::size_t(k) + 1] && !found; ++cf)
@@ -1080,7 +1060,7 @@ TwoScaleCheckReport check_two_scale_mesh(const Mesh& fine, const TwoScaleCheckOp
     for (std::size_t f = 0; f < 4 * T; ++f) {
       if (canonical(u32(f)) != f) continue;
       const i64* n = fine.cell(std::size_t(tets[f / 4]));
-      const int* l = kTetFace[f % 4];
+      const int* l = kTetFaces.nodes[f % 4];
       if (is_skeleton(u32(f)) && !(mark[f] & 1) && r.has_skeleton_group) {
         ++r.skeleton_missing;
         problems.add("skeleton_missing", face_name(n[l[0]], n[l[1]], n[l[2]]) + " between coarse elements " +
