@@ -14,6 +14,9 @@ add_library(dfnkit_converters STATIC
   src/msh.cpp
   src/parse_error.cpp
   src/two_scale_check.cpp
+  src/two_scale_check_coarse.cpp
+  src/two_scale_check_groups.cpp
+  src/two_scale_check_volume.cpp
   src/vtu.cpp
 )
 add_library(dfnkit::converters ALIAS dfnkit_converters)
