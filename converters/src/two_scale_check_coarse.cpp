@@ -100,7 +100,7 @@ double plane_distance(const Point3& a, const Point3& b, const Point3& c, const P
 enum class Containment { Inside, WithinRounding, Outside };
 
 // Is q inside or on the (convex) coarse element? Exactly, then within the rounding allowance.
-Containment in_coarse_element(const CoarseMesh& cm, std::size_t k, const Point3& q) {
+Containment in_coarse_element(const CoarseCells& cm, std::size_t k, const Point3& q) {
   const auto facets = cm.facets_of(k);
   if (dfn::kernel::locate_in_convex_cell(facets, q) != CellLocation::Outside) return Containment::Inside;
   for (const CellFacet& f : facets)
@@ -165,7 +165,7 @@ bool near_planar_face(const CoarseFace& f, const std::vector<Point3>& X, const P
 void build_coarse_mesh(CheckData& d) {
   const Mesh& coarse = *d.options.coarse;
   const auto& X = coarse.nodes;
-  CoarseMesh& cm = d.coarse.emplace();
+  CoarseCells& cm = d.coarse.emplace();
   for (std::size_t c = 0; c < coarse.cell_count(); ++c)
     if (cell_dimension(coarse.cell_types[c]) == 3) cm.cells.push_back(i64(c));
   const std::size_t K = cm.cells.size();
@@ -199,7 +199,7 @@ void build_coarse_mesh(CheckData& d) {
 
 void check_coarse_cells(const CheckData& d, Report& out) {
   const Mesh& coarse = *d.options.coarse;
-  const CoarseMesh& cm = *d.coarse;
+  const CoarseCells& cm = *d.coarse;
   TwoScaleCheckReport& r = out.r;
   r.coarse_checked = true;
   for (std::size_t k = 0; k < cm.cells.size(); ++k) {
@@ -230,7 +230,7 @@ void check_coarse_cells(const CheckData& d, Report& out) {
 }
 
 void check_containment(const CheckData& d, Report& out) {
-  const CoarseMesh& cm = *d.coarse;
+  const CoarseCells& cm = *d.coarse;
   const std::size_t K = cm.cells.size();
   std::vector<i64> last_checked(d.fine.node_count(), -1);  // skip repeated (node, coarse) pairs
   for (std::size_t t = 0; t < d.tets.size(); ++t) {
@@ -258,7 +258,7 @@ void check_containment(const CheckData& d, Report& out) {
 }
 
 void check_volumes(const CheckData& d, Report& out) {
-  const CoarseMesh& cm = *d.coarse;
+  const CoarseCells& cm = *d.coarse;
   TwoScaleCheckReport& r = out.r;
   const std::size_t K = cm.cells.size();
   std::vector<double> fine_volume(K, 0);
@@ -296,7 +296,7 @@ void check_volumes(const CheckData& d, Report& out) {
 }
 
 void check_boundary_on_coarse_boundary(const CheckData& d, Report& out) {
-  const CoarseMesh& cm = *d.coarse;
+  const CoarseCells& cm = *d.coarse;
   const auto& X = d.options.coarse->nodes;
   for (std::size_t f = 0; f < d.faces.neighbour.size(); ++f) {
     if (d.faces.neighbour[f] != kNoNeighbour) continue;

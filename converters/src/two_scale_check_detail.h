@@ -93,7 +93,7 @@ struct CoarseFace {
 };
 
 /// The coarse mesh's 3D cells as convex cells: faces, bounding planes, volumes.
-struct CoarseMesh {
+struct CoarseCells {
   std::vector<i64> cells;                 // 3D cell index of coarse element k
   std::vector<std::size_t> face_offsets;  // faces of element k: [face_offsets[k], face_offsets[k+1])
   std::vector<CoarseFace> faces;
@@ -123,7 +123,7 @@ struct CheckData {
   std::vector<i64> tets;       // cell index of each tetrahedron
   std::vector<i64> coarse_id;  // per tetrahedron, -1 when unknown
   FaceIndex faces;
-  std::optional<CoarseMesh> coarse;  // when options.coarse
+  std::optional<CoarseCells> coarse;  // when options.coarse
   Groups groups;
 
   const Point3& P(i64 i) const { return fine.nodes[std::size_t(i)]; }
