@@ -7,11 +7,15 @@ find_path(DFNKIT_EXODUS_INCLUDE exodusII.h REQUIRED)
 
 add_library(dfnkit_converters STATIC
   src/atomic_file.cpp
+  src/base64.cpp
   src/box.cpp
   src/exodus.cpp
   src/fracture_list.cpp
+  src/mapped_file.cpp
   src/mesh_io.cpp
+  src/mesh_writable.cpp
   src/msh.cpp
+  src/output_buffer.cpp
   src/parse_error.cpp
   src/two_scale_check.cpp
   src/two_scale_check_coarse.cpp

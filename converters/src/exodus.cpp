@@ -22,6 +22,7 @@
 #include "dfnkit/io/parse_error.h"
 #include "dfnkit/kernel/check.h"
 #include "dfnkit/kernel/error.h"
+#include "mesh_writable.h"
 
 namespace dfn::io {
 
@@ -147,23 +148,14 @@ class ExodusFile {
 // ---------------------------------------------------------------------------------------
 // Writing.
 
-void check_writable(const Mesh& m) {
-  const std::size_t n = m.node_count(), c = m.cell_count();
-  auto bad = [](const std::string& why) { throw InputError("cannot write the mesh as Exodus II: " + why); };
-  if (m.cell_offsets.size() != c + 1 || m.cell_offsets[0] != 0) bad("cell_offsets does not have cell count + 1 entries starting at 0");
-  if (m.cell_physical.size() != c || m.cell_entity.size() != c) bad("cell_physical or cell_entity is not sized like the cells");
-  if (!m.cell_tags.empty() && m.cell_tags.size() != c) bad("cell_tags is not sized like the cells");
-  if (!m.cell_coarse_id.empty() && m.cell_coarse_id.size() != c) bad("cell_coarse_id is not sized like the cells");
-  if (!m.node_tags.empty() && m.node_tags.size() != n) bad("node_tags is not sized like the nodes");
-  if (std::int64_t(m.cell_nodes.size()) != m.cell_offsets[c]) bad("cell_nodes does not end at the last offset");
-  for (std::size_t i = 0; i < c; ++i)
-    if (m.cell_offsets[i + 1] - m.cell_offsets[i] != cell_node_count(m.cell_types[i]))
-      bad("cell " + std::to_string(i) + " does not have the node count of its type");
-  for (std::int64_t v : m.cell_nodes)
-    if (v < 0 || std::uint64_t(v) >= n) bad("a cell refers to node index " + std::to_string(v) + " (" + std::to_string(n) + " nodes)");
+// The common checks, then Exodus' limit on names.
+void check_exodus_writable(const Mesh& m) {
+  constexpr const char* kFormat = "Exodus II";
+  detail::check_writable(m, kFormat);
   for (const PhysicalGroup& g : m.physical_groups)
     if (g.name.size() > std::size_t(kMaxName))
-      bad("physical group name \"" + g.name.substr(0, 40) + "...\" is longer than Exodus' " + std::to_string(kMaxName) + " characters");
+      detail::reject_unwritable(kFormat, "physical group name \"" + g.name.substr(0, 40) + "...\" is longer than Exodus' " +
+                                             std::to_string(kMaxName) + " characters");
 }
 
 struct Block {
@@ -827,7 +819,7 @@ class ExodusReader {
 }  // namespace
 
 void write_exodus(const Mesh& mesh, const std::string& path) {
-  check_writable(mesh);
+  check_exodus_writable(mesh);
   DFN_PRECONDITION(mesh.is_valid(), "write_exodus takes a valid mesh (Mesh::is_valid)");
   TemporaryPath tmp(path);
   write_exodus_to(mesh, path, tmp.path());
