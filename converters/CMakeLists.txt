@@ -14,7 +14,8 @@ add_library(dfnkit_converters STATIC
   src/mapped_file.cpp
   src/mesh_io.cpp
   src/mesh_writable.cpp
-  src/msh.cpp
+  src/msh_read.cpp
+  src/msh_write.cpp
   src/output_buffer.cpp
   src/parse_error.cpp
   src/two_scale_check.cpp

@@ -1,4 +1,5 @@
-// libFuzzer target for the Gmsh .msh reader and writer (converters/src/msh.cpp).
+// libFuzzer target for the Gmsh .msh reader and writer (converters/src/msh_read.cpp and
+// msh_write.cpp).
 //
 // Bytes are a .msh file (2.2 or 4.1, ASCII or binary). Accepted outcomes: a ParseError or
 // another dfn::kernel::InputError that names the file, or a mesh. Findings: any other
