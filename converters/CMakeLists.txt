@@ -22,7 +22,9 @@ add_library(dfnkit_converters STATIC
   src/two_scale_check_coarse.cpp
   src/two_scale_check_groups.cpp
   src/two_scale_check_volume.cpp
-  src/vtu.cpp
+  src/vtu_read.cpp
+  src/vtu_write.cpp
+  src/vtu_xml.cpp
 )
 add_library(dfnkit::converters ALIAS dfnkit_converters)
 set_target_properties(dfnkit_converters PROPERTIES EXPORT_NAME converters POSITION_INDEPENDENT_CODE ON)

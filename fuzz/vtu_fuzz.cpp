@@ -1,4 +1,4 @@
-// libFuzzer target for the .vtu reader (converters/src/vtu.cpp).
+// libFuzzer target for the .vtu reader (converters/src/vtu_read.cpp).
 //
 // Bytes are a .vtu file. Accepted outcomes: a ParseError or another dfn::kernel::InputError
 // (bad input is rejected with a message), or a mesh. Findings: any other exception (an

@@ -1,7 +1,8 @@
-// Tests of the .vtu reader and writer (converters/src/vtu.cpp): exact round trips in every
-// encoding (hand-built and RapidCheck meshes), files written by meshio and by hand in the
-// styles of VTK and ParaView (tests/data/vtu, made by make_data.py), cross-checks with meshio
-// run live on Debian's python3, and bad input with the message and location it must give.
+// Tests of the .vtu reader and writer (converters/src/vtu_read.cpp, vtu_write.cpp): exact
+// round trips in every encoding (hand-built and RapidCheck meshes), files written by meshio
+// and by hand in the styles of VTK and ParaView (tests/data/vtu, made by make_data.py),
+// cross-checks with meshio run live on Debian's python3, and bad input with the message and
+// location it must give.
 
 #include <catch2/catch.hpp>
 #include <rapidcheck.h>
