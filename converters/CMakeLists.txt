@@ -10,7 +10,11 @@ add_library(dfnkit_converters STATIC
   src/base64.cpp
   src/box.cpp
   src/exodus.cpp
+  src/fracture_csv.cpp
+  src/fracture_geo.cpp
+  src/fracture_json.cpp
   src/fracture_list.cpp
+  src/geo_expression.cpp
   src/mapped_file.cpp
   src/mesh_io.cpp
   src/mesh_writable.cpp
