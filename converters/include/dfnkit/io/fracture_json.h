@@ -42,9 +42,11 @@ struct DfnConfig {
   std::string mesh;
   /// 1-based line of "Mesh" (0 when absent).
   int mesh_line = 0;
-  /// "TolDist" (length, >= 0); nullopt when absent (the original tool then uses 1e-4).
+  /// "TolDist" (length, >= 0); nullopt when absent (the original tool then uses
+  /// dfn::kDefaultTolDist, dfnkit/mesh/tolerances.h).
   std::optional<double> tol_dist;
-  /// "TolAngle" (radians, in [0, pi/2]); nullopt when absent (the original tool: 1e-4).
+  /// "TolAngle" (radians, in [0, pi/2]); nullopt when absent (the original tool:
+  /// dfn::kDefaultTolAngle).
   std::optional<double> tol_angle;
   /// "PreRefine": uniform refinements of the coarse mesh before fracture insertion.
   int pre_refine = 0;

@@ -38,6 +38,7 @@
 #include "dfnkit/io/fracture_list.h"
 #include "dfnkit/io/mesh.h"
 #include "dfnkit/mesh/group_names.h"
+#include "dfnkit/mesh/tolerances.h"
 
 namespace dfn::io {
 
@@ -47,7 +48,7 @@ using dfn::to_string;
 
 /// Default tolerance on the distance of fracture vertices to their plane when neither the
 /// user nor a JSON configuration gives one (the original tool's TolDist default).
-constexpr double kDefaultCheckTolDist = 1e-4;
+constexpr double kDefaultCheckTolDist = dfn::kDefaultTolDist;
 
 /// Largest accepted relative difference between a coarse element's volume and the sum of
 /// its fine elements' volumes (a rounding allowance: both are rounded sums).
@@ -67,7 +68,7 @@ struct TwoScaleCheckOptions {
   /// note) when within tol_dist + 2 tan(tol_angle) x the longest surface or tetrahedron edge
   /// at it (the mesher moves a point by at most tan(tol_angle) x the length of its rib, and
   /// the rib, or its first piece, is such an edge).
-  double tol_angle = 1e-4;
+  double tol_angle = dfn::kDefaultTolAngle;
   /// The naming scheme of the groups.
   GroupNames names = GroupNames::Dfnkit;
   /// Problem lines kept per kind of problem (each count stays exact).
