@@ -68,15 +68,9 @@ bool untouched(const SkeletonMesh& sk, Index p) {
 // as apex skips the triangles touching it. Validity alone is not enough: a shell face on a
 // fracture plane holds many nodes that are on the plane only up to rounding, so a vertex
 // of that face sees the face's other triangles with a positive volume of ~1e-16, a valid
-// sliver. The apexes are therefore ranked by the worst gamma of their cones.
+// sliver. The apexes are therefore ranked by the worst gamma of their cones, and a tiling
+// is good enough by Parameters::cone_gamma and cone_ratio.
 using ShellTri = std::array<std::int32_t, 3>;
-
-// A cone tiling is good enough when its worst gamma reaches kConeGamma, or kConeRatio times
-// the worst quality (Gmsh alpha) of the shell's triangles: a tetrahedron on a thin triangle
-// is thin whatever its fourth corner, so no tiling that keeps the shell does much better
-// than that (measured: TetGen's is about 1.0-1.2 times it). Below both, TetGen is tried.
-constexpr double kConeGamma = 0.05;
-constexpr double kConeRatio = 0.3;
 
 // kernel::tetrahedron_gamma_gmsh without its power-of-two scaling of the edges, which
 // guards against overflow and underflow and takes most of its time: the same formula, for
@@ -141,13 +135,13 @@ int vertex_star(const std::vector<kernel::Point3>& pts, const std::vector<ShellT
 }
 
 // The best of two interior apexes, rounded: the centroid of the vertices, then (when that
-// one's worst gamma is below kConeGamma) the centroid of the volume. Cones from an
-// interior point tile a convex polyhedron whose faces hold collinear corners (where no
-// vertex sees every face strictly), and any shell star-shaped from it; they reach every
-// triangle, including those a vertex apex would see edge-on. Returns whether one beats
-// `floor` (its gamma in `quality`, the point in `centre`).
+// one's worst gamma is below `good`, Parameters::cone_gamma) the centroid of the volume.
+// Cones from an interior point tile a convex polyhedron whose faces hold collinear corners
+// (where no vertex sees every face strictly), and any shell star-shaped from it; they reach
+// every triangle, including those a vertex apex would see edge-on. Returns whether one
+// beats `floor` (its gamma in `quality`, the point in `centre`).
 bool centre_star(const std::vector<kernel::Point3>& pts, const std::vector<ShellTri>& tris, double floor,
-                 kernel::Point3& centre, double& quality) {
+                 double good, kernel::Point3& centre, double& quality) {
   double x = 0, y = 0, z = 0;
   for (const auto& p : pts) {
     x += p.x;
@@ -163,7 +157,7 @@ bool centre_star(const std::vector<kernel::Point3>& pts, const std::vector<Shell
     centre = c0;
     found = true;
   }
-  if (quality >= kConeGamma) return found;
+  if (quality >= good) return found;
   // Volume centroid: the signed cones from c0 (any closed shell), relative to c0.
   double vol = 0, vx = 0, vy = 0, vz = 0;
   for (const auto& t : tris) {
@@ -192,7 +186,7 @@ struct SurfaceEdges {
 }  // namespace
 
 TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list,
-                                    const TwoScaleOptions& options) {
+                                    const Parameters& options) {
   TwoScaleResult result;
   TwoScaleStats& st = result.stats;
   auto progress = [&](const std::string& s) {
@@ -211,10 +205,6 @@ TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list
   t0 = Clock::now();
   std::vector<Fracture> fractures;
   fractures.reserve(list.fractures.size());
-  InsertionOptions insertion;
-  insertion.tol_dist = options.tol_dist;
-  insertion.tol_angle = options.tol_angle;
-  insertion.min_dihedral = options.min_dihedral;
   std::size_t count = 0;
   for (const FractureSpec& spec : list.fractures) {
     const auto tf = Clock::now();
@@ -224,7 +214,7 @@ TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list
     f.index = spec.index;
     f.material_id = spec.material_id;
     f.limit = spec.limit;
-    insert_fracture(sk, f, insertion);
+    insert_fracture(sk, f, options);
     for (auto& w : f.warnings) st.warnings.push_back(w);
     FractureStats fs;
     fs.index = f.index;
@@ -295,9 +285,8 @@ TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list
       a = b;
     }
   }
-  // Bounding boxes, to skip pairs that are obviously apart before the exact contact test.
-  // The margin covers TolDist and the corners' lift onto the canonical plane (at most the
-  // planarity tolerance, 1e-6 of the diameter).
+  // Bounding boxes, to skip pairs that are obviously apart before the exact contact test,
+  // with a margin of 2 TolDist and contact_box_margin of the diameter.
   std::vector<std::array<double, 6>> bbox(fractures.size());
   for (std::size_t i = 0; i < fractures.size(); ++i) {
     auto& b = bbox[i];
@@ -307,7 +296,7 @@ TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list
       b[3] = std::max(b[3], p.x), b[4] = std::max(b[4], p.y), b[5] = std::max(b[5], p.z);
     }
     const double diameter = std::max({b[3] - b[0], b[4] - b[1], b[5] - b[2]});
-    const double margin = 2 * options.tol_dist + 1e-5 * diameter;
+    const double margin = 2 * options.tol_dist + options.contact_box_margin * diameter;
     for (int k = 0; k < 3; ++k) b[k] -= margin, b[k + 3] += margin;
   }
   auto boxes_apart = [&](std::size_t i, std::size_t j) {
@@ -480,7 +469,7 @@ TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list
       for (const auto& [g, l] : local) global[l] = g;
       // Cone tilings first (no new point, or one interior point): the best vertex apex,
       // else the best interior apex, ranked by their worst gamma (see cone_quality). A
-      // tiling below kConeGamma and below kConeRatio times the shell's worst triangle
+      // tiling below cone_gamma and below cone_ratio times the shell's worst triangle
       // quality (which bounds every tiling's) is compared with TetGen's mesh of the shell
       // (interior points only), and the better worst gamma wins; a shell that no cone
       // tiles goes to TetGen alone.
@@ -491,10 +480,11 @@ TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list
       bool use_tetgen = true;
       if (!options.quality) {
         apex = vertex_star(ts.points, ts.triangles, vertex_q);
-        if (vertex_q < kConeGamma) use_centre = centre_star(ts.points, ts.triangles, vertex_q, centre, centre_q);
+        if (vertex_q < options.cone_gamma)
+          use_centre = centre_star(ts.points, ts.triangles, vertex_q, options.cone_gamma, centre, centre_q);
         cone_q = std::max(vertex_q, centre_q);
-        use_tetgen = cone_q < 0 ||
-                     (cone_q < kConeGamma && cone_q < kConeRatio * worst_triangle_alpha(ts.points, ts.triangles));
+        use_tetgen = cone_q < 0 || (cone_q < options.cone_gamma &&
+                                    cone_q < options.cone_ratio * worst_triangle_alpha(ts.points, ts.triangles));
       }
       tetgen::TetMesh tm;
       if (use_tetgen) {

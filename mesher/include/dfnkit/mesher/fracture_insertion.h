@@ -16,24 +16,14 @@
 
 #include "dfnkit/mesh/fracture_spec.h"
 #include "dfnkit/kernel/fracture_polygon.h"
+#include "dfnkit/mesher/parameters.h"
 #include "dfnkit/mesher/skeleton_mesh.h"
 
 namespace dfn::mesher {
 
-/// User tolerances (thesis 3.2.6).
-struct InsertionOptions {
-  /// Intersection points closer than this to a rib end snap to that end (length units).
-  double tol_dist = 1e-4;
-  /// Radians: an intersection point that would make an angle of a refined face's child
-  /// smaller than this snaps to the nearer end of its rib (thesis 3.2.6). 0 turns it off.
-  double tol_angle = 1e-4;
-  /// Radians: the smallest internal dihedral angle a meshed sub-polygon may make with the
-  /// shell of its polyhedron, around the sub-polygon's edges (thesis 3.3.2). A polyhedron
-  /// whose cut would go below it (or whose cut cannot be meshed at all) is broken down into
-  /// tetrahedra and its cut meshed again inside them. 0 only retries cuts that cannot be
-  /// meshed; negative never retries (the cut is then meshed as it is, or left out).
-  double min_dihedral = 0.0;
-};
+/// The mesher's parameters (parameters.h): insertion reads tol_dist, tol_angle and
+/// min_dihedral, and its retry min_apex_gamma.
+using InsertionOptions = Parameters;
 
 /// A fracture and what its insertion did.
 struct Fracture {

@@ -10,39 +10,17 @@
 
 #include <array>
 #include <cstddef>
-#include <functional>
 #include <string>
 #include <vector>
 
 #include "dfnkit/mesh/fracture_spec.h"
-#include "dfnkit/mesh/group_names.h"
 #include "dfnkit/mesh/mesh.h"
+#include "dfnkit/mesher/parameters.h"
 
 namespace dfn::mesher {
 
-/// Group names written: dfnkit's (docs/mesher.md) or the original tool's, for its consumers.
-using OutputNames = GroupNames;
-
-/// Default of TwoScaleOptions::min_dihedral, radians.
-inline constexpr double kDefaultMinDihedral = 0.0;
-
-struct TwoScaleOptions {
-  /// TolDist (thesis 3.2.6): length below which an intersection point snaps to a rib end.
-  /// Also the distance under which two fractures count as touching (intersections).
-  double tol_dist = 1e-4;
-  /// TolAngle (radians): intersection points that would make a refined face's child have an
-  /// angle below it snap to a rib end (thesis 3.2.6).
-  double tol_angle = 1e-4;
-  /// Radians: smallest internal dihedral angle a sub-polygon may make with its
-  /// polyhedron's shell before the polyhedron is broken down to tetrahedra and its cut
-  /// meshed again (thesis 3.3.2; InsertionOptions::min_dihedral).
-  double min_dihedral = kDefaultMinDihedral;
-  OutputNames names = OutputNames::Dfnkit;
-  /// Quality refinement inside polyhedra (TetGen -q with interior points only).
-  bool quality = false;
-  /// Called with a short line at each stage and every few fractures (may be empty).
-  std::function<void(const std::string&)> progress;
-};
+/// The mesher's parameters (parameters.h), under the name build_two_scale_mesh had for them.
+using TwoScaleOptions = Parameters;
 
 /// One fracture's figures, for --stats.
 struct FractureStats {
@@ -93,7 +71,7 @@ struct TwoScaleResult {
 /// time in list order. Throws kernel::InputError naming the fracture when one cannot be
 /// inserted.
 TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& fractures,
-                                    const TwoScaleOptions& options = {});
+                                    const Parameters& parameters = {});
 
 /// The stats as JSON text (what `--stats FILE.json` writes).
 std::string stats_to_json(const TwoScaleStats& stats);
