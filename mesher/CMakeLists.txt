@@ -15,6 +15,10 @@ set(_dfnkit_mesher_sources
   src/boundary_recovery.cpp
   src/small_fracture.cpp
   src/two_scale_mesh.cpp
+  src/intersections.cpp
+  src/volume_mesh.cpp
+  src/output_groups.cpp
+  src/stats.cpp
   src/uniform_refinement.cpp
   src/tetrahedral_split.cpp
 )

@@ -3,10 +3,16 @@
 /// Thesis Algorithm 3.7.1 end to end: a coarse mesh and a fracture list in, a conforming
 /// two-scale tetrahedral mesh with the groups of docs/mesher.md, output groups out.
 ///
-/// Steps and where they live: skeleton and polyhedra (skeleton_mesh.h), each fracture
-/// inserted (fracture_insertion.h), fracture-fracture intersections (here), the volume
-/// mesh per polyhedron (here: untouched coarse cells by tetrahedral_split.h, all others by
-/// TetGen keeping their shells), and the output groups (here).
+/// build_two_scale_mesh runs the steps in the thesis' order (mesher/src/two_scale_steps.h),
+/// each returning its report:
+///   build_skeleton       the skeleton mesh and its polyhedra (3.1; skeleton_mesh.h)
+///   insert_fractures     each fracture inserted, in list order (3.2-3.4; fracture_insertion.h)
+///   find_intersections   fracture-fracture intersections, Dijkstra on shared edges (3.5)
+///   mesh_volumes         the volume mesh per polyhedron: untouched coarse cells by table
+///                        (tetrahedral_split.h), the others by cones or TetGen, shells kept (3.7)
+///   build_output_groups  the cells and physical groups written (docs/mesher.md)
+///   measure_quality      Gmsh's gamma of the tetrahedra
+/// TwoScaleStats is those reports together, with the timings and the warnings.
 
 #include <array>
 #include <cstddef>
@@ -43,21 +49,47 @@ struct IntersectionStats {
   std::string problem;   ///< empty, or why no path was found
 };
 
-struct TwoScaleStats {
-  double seconds_skeleton = 0, seconds_fractures = 0, seconds_intersections = 0, seconds_volumes = 0,
-         seconds_output = 0;
+/// build_skeleton: the coarse mesh the skeleton was built from.
+struct SkeletonReport {
   std::size_t coarse_elements = 0, coarse_nodes = 0;
-  /// Final polyhedra: untouched coarse cells (split by table), star-shaped from a vertex
-  /// (cones), from their centroid (cones to one new node), and the rest (TetGen).
+};
+
+/// insert_fractures: what each fracture's insertion did, in list order.
+struct InsertionReport {
+  std::vector<FractureStats> fractures;
+};
+
+/// find_intersections: every pair of fractures in contact, in pair order.
+struct IntersectionReport {
+  std::vector<IntersectionStats> intersections;
+};
+
+/// mesh_volumes: the final polyhedra and how each was meshed: untouched coarse cells (split
+/// by table), star-shaped from a vertex (cones), from their centroid (cones to one new
+/// node), and the rest (TetGen, with its Steiner points).
+struct VolumeReport {
   std::size_t polyhedra = 0, untouched_elements = 0, star_polyhedra = 0, centre_star_polyhedra = 0,
-              tetgen_polyhedra = 0, steiner_points = 0,
-              non_convex_polyhedra = 0;
-  std::size_t nodes = 0, tetrahedra = 0, fracture_triangles = 0, boundary_edges = 0,
-              intersection_edges = 0, skeleton_triangles = 0, domain_boundary_triangles = 0;
+              tetgen_polyhedra = 0, steiner_points = 0, non_convex_polyhedra = 0;
+};
+
+/// build_output_groups: the cells written, by group kind.
+struct OutputReport {
+  std::size_t nodes = 0, tetrahedra = 0, fracture_triangles = 0, boundary_edges = 0, intersection_edges = 0,
+              skeleton_triangles = 0, domain_boundary_triangles = 0;
+};
+
+/// measure_quality: Gmsh's gamma of the tetrahedra.
+struct QualityReport {
   double gamma_min = 0, gamma_mean = 0;
   std::array<std::size_t, 20> gamma_histogram{};  ///< bins of 0.05
-  std::vector<FractureStats> fractures;
-  std::vector<IntersectionStats> intersections;
+};
+
+/// The steps' reports (as bases, so that their fields read stats.untouched_elements), the
+/// wall seconds of each step, and the warnings of all steps in step order.
+struct TwoScaleStats : SkeletonReport, InsertionReport, IntersectionReport, VolumeReport, OutputReport, QualityReport {
+  /// seconds_output covers build_output_groups and measure_quality.
+  double seconds_skeleton = 0, seconds_fractures = 0, seconds_intersections = 0, seconds_volumes = 0,
+         seconds_output = 0;
   std::vector<std::string> warnings;
 };
 
