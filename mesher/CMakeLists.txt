@@ -2,6 +2,7 @@
 # Licence: AGPL-3.0-or-later, because it links the TetGen adapter (AGPL-3.0) and CGAL's
 # 2D constrained triangulation (GPL-3.0). The kernel stays LGPL; see LICENSES.md.
 add_subdirectory(tetgen)
+find_package(nlohmann_json 3 REQUIRED)
 
 set(_dfnkit_mesher_sources
   src/skeleton_mesh.cpp
@@ -27,6 +28,7 @@ add_library(dfnkit::mesher ALIAS dfnkit_mesher)
 set_target_properties(dfnkit_mesher PROPERTIES EXPORT_NAME mesher POSITION_INDEPENDENT_CODE ON)
 target_include_directories(dfnkit_mesher PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(dfnkit_mesher PUBLIC dfnkit::kernel dfnkit::mesh
+# nlohmann_json is public: stats_json.h returns its ordered_json.
+target_link_libraries(dfnkit_mesher PUBLIC dfnkit::kernel dfnkit::mesh nlohmann_json::nlohmann_json
                                     PRIVATE dfnkit::tetgen_adapter)
 target_compile_options(dfnkit_mesher PRIVATE -Wall -Wextra)

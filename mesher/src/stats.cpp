@@ -1,7 +1,6 @@
 // The quality of the fine mesh (Gmsh's gamma, as the thesis' tables) and the stats as JSON.
-#include <sstream>
-
 #include "dfnkit/kernel/quality.h"
+#include "dfnkit/mesher/stats_json.h"
 #include "two_scale_steps.h"
 
 namespace dfn::mesher {
@@ -18,56 +17,101 @@ QualityReport measure_quality(const TwoScaleState& state) {
   return report;
 }
 
-std::string stats_to_json(const TwoScaleStats& s) {
-  std::ostringstream o;
-  o.precision(17);
-  auto esc = [](const std::string& x) {
-    std::string r;
-    for (char c : x) {
-      if (c == '"' || c == '\\') r += '\\';
-      if (static_cast<unsigned char>(c) < 0x20) { r += ' '; continue; }
-      r += c;
-    }
-    return r;
-  };
-  o << "{\n  \"seconds\": {\"skeleton\": " << s.seconds_skeleton << ", \"fractures\": " << s.seconds_fractures
-    << ", \"intersections\": " << s.seconds_intersections << ", \"volumes\": " << s.seconds_volumes
-    << ", \"output\": " << s.seconds_output << "},\n";
-  o << "  \"coarse\": {\"elements\": " << s.coarse_elements << ", \"nodes\": " << s.coarse_nodes << "},\n";
-  o << "  \"polyhedra\": {\"final\": " << s.polyhedra << ", \"untouched_elements\": " << s.untouched_elements
-    << ", \"vertex_stars\": " << s.star_polyhedra << ", \"centre_stars\": " << s.centre_star_polyhedra << ", \"meshed_by_tetgen\": " << s.tetgen_polyhedra << ", \"steiner_points\": " << s.steiner_points
-    << ", \"non_convex\": " << s.non_convex_polyhedra << "},\n";
-  o << "  \"counts\": {\"nodes\": " << s.nodes << ", \"tetrahedra\": " << s.tetrahedra
-    << ", \"fracture_triangles\": " << s.fracture_triangles << ", \"fracture_boundary_edges\": " << s.boundary_edges
-    << ", \"intersection_edges\": " << s.intersection_edges << ", \"coarse_skeleton_triangles\": "
-    << s.skeleton_triangles << ", \"domain_boundary_triangles\": " << s.domain_boundary_triangles << "},\n";
-  o << "  \"quality\": {\"measure\": \"gamma (Gmsh)\", \"min\": " << s.gamma_min << ", \"mean\": " << s.gamma_mean
-    << ", \"bin_width\": 0.05, \"histogram\": [";
-  for (int k = 0; k < 20; ++k) o << (k ? ", " : "") << s.gamma_histogram[k];
-  o << "]},\n  \"fractures\": [";
-  for (std::size_t i = 0; i < s.fractures.size(); ++i) {
-    const auto& f = s.fractures[i];
-    o << (i ? ",\n    " : "\n    ") << "{\"index\": " << f.index << ", \"limit\": \"" << f.limit << "\", \"seconds\": "
-      << f.seconds << ", \"straddling_ribs\": " << f.straddling_ribs << ", \"in_bounds_ribs\": " << f.in_bounds_ribs
-      << ", \"no_rib_crossing\": " << (f.no_rib_crossing ? "true" : "false")
-      << ", \"cut_polyhedra\": " << f.cut_polyhedra << ", \"split_ribs\": " << f.split_ribs
-      << ", \"snapped_points\": " << f.snapped_points << ", \"angle_snaps\": " << f.angle_snaps << ", \"refined_faces\": " << f.refined_faces
-      << ", \"sub_polygons\": " << f.sub_polygons << ", \"collapsed_sub_polygons\": " << f.collapsed_sub_polygons
-      << ", \"incorporated_faces\": " << f.incorporated_faces << ", \"new_triangles\": " << f.new_triangles
-      << ", \"retried_polyhedra\": " << f.retried_polyhedra << ", \"retried_for_angle\": " << f.retried_for_angle
-      << ", \"surface_triangles\": " << f.surface_triangles << ", \"boundary_edges\": " << f.boundary_edges << "}";
-  }
-  o << (s.fractures.empty() ? "" : "\n  ") << "],\n  \"intersections\": [";
-  for (std::size_t i = 0; i < s.intersections.size(); ++i) {
-    const auto& x = s.intersections[i];
-    o << (i ? ",\n    " : "\n    ") << "{\"fractures\": [" << x.i << ", " << x.j << "], \"contact\": \"" << x.contact
-      << "\", \"distance\": " << x.distance << ", \"edges\": " << x.edges << ", \"problem\": \"" << esc(x.problem)
-      << "\"}";
-  }
-  o << (s.intersections.empty() ? "" : "\n  ") << "],\n  \"warnings\": [";
-  for (std::size_t i = 0; i < s.warnings.size(); ++i) o << (i ? ", " : "") << "\"" << esc(s.warnings[i]) << "\"";
-  o << "]\n}\n";
-  return o.str();
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// A message on one line: control characters become spaces.
+std::string one_line(std::string text) {
+  for (char& c : text)
+    if (static_cast<unsigned char>(c) < 0x20) c = ' ';
+  return text;
 }
+
+Json to_json(const SkeletonReport& r) { return {{"elements", r.coarse_elements}, {"nodes", r.coarse_nodes}}; }
+
+Json to_json(const VolumeReport& r) {
+  return {{"final", r.polyhedra},
+          {"untouched_elements", r.untouched_elements},
+          {"vertex_stars", r.star_polyhedra},
+          {"centre_stars", r.centre_star_polyhedra},
+          {"meshed_by_tetgen", r.tetgen_polyhedra},
+          {"steiner_points", r.steiner_points},
+          {"non_convex", r.non_convex_polyhedra}};
+}
+
+Json to_json(const OutputReport& r) {
+  return {{"nodes", r.nodes},
+          {"tetrahedra", r.tetrahedra},
+          {"fracture_triangles", r.fracture_triangles},
+          {"fracture_boundary_edges", r.boundary_edges},
+          {"intersection_edges", r.intersection_edges},
+          {"coarse_skeleton_triangles", r.skeleton_triangles},
+          {"domain_boundary_triangles", r.domain_boundary_triangles}};
+}
+
+Json to_json(const QualityReport& r) {
+  return {{"measure", "gamma (Gmsh)"},
+          {"min", r.gamma_min},
+          {"mean", r.gamma_mean},
+          {"bin_width", kernel::QualityHistogram::bin_width},
+          {"histogram", r.gamma_histogram}};
+}
+
+Json to_json(const FractureStats& f) {
+  return {{"index", f.index},
+          {"limit", f.limit},
+          {"seconds", f.seconds},
+          {"straddling_ribs", f.straddling_ribs},
+          {"in_bounds_ribs", f.in_bounds_ribs},
+          {"no_rib_crossing", f.no_rib_crossing},
+          {"cut_polyhedra", f.cut_polyhedra},
+          {"split_ribs", f.split_ribs},
+          {"snapped_points", f.snapped_points},
+          {"angle_snaps", f.angle_snaps},
+          {"refined_faces", f.refined_faces},
+          {"sub_polygons", f.sub_polygons},
+          {"collapsed_sub_polygons", f.collapsed_sub_polygons},
+          {"incorporated_faces", f.incorporated_faces},
+          {"new_triangles", f.new_triangles},
+          {"retried_polyhedra", f.retried_polyhedra},
+          {"retried_for_angle", f.retried_for_angle},
+          {"surface_triangles", f.surface_triangles},
+          {"boundary_edges", f.boundary_edges}};
+}
+
+Json to_json(const IntersectionStats& x) {
+  return {{"fractures", {x.i, x.j}},
+          {"contact", x.contact},
+          {"distance", x.distance},
+          {"edges", x.edges},
+          {"problem", one_line(x.problem)}};
+}
+
+}  // namespace
+
+Json stats_json(const TwoScaleStats& s) {
+  Json j;
+  j["seconds"] = {{"skeleton", s.seconds_skeleton},
+                  {"fractures", s.seconds_fractures},
+                  {"intersections", s.seconds_intersections},
+                  {"volumes", s.seconds_volumes},
+                  {"output", s.seconds_output}};
+  j["coarse"] = to_json(static_cast<const SkeletonReport&>(s));
+  j["polyhedra"] = to_json(static_cast<const VolumeReport&>(s));
+  j["counts"] = to_json(static_cast<const OutputReport&>(s));
+  j["quality"] = to_json(static_cast<const QualityReport&>(s));
+  j["fractures"] = Json::array();
+  for (const auto& f : s.fractures) j["fractures"].push_back(to_json(f));
+  j["intersections"] = Json::array();
+  for (const auto& x : s.intersections) j["intersections"].push_back(to_json(x));
+  j["warnings"] = Json::array();
+  for (const auto& w : s.warnings) j["warnings"].push_back(one_line(w));
+  return j;
+}
+
+std::string json_text(const Json& json) { return json.dump(2, ' ', false, Json::error_handler_t::replace) + "\n"; }
+
+std::string stats_to_json(const TwoScaleStats& stats) { return json_text(stats_json(stats)); }
 
 }  // namespace dfn::mesher

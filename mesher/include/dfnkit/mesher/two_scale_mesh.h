@@ -105,7 +105,8 @@ struct TwoScaleResult {
 TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& fractures,
                                     const Parameters& parameters = {});
 
-/// The stats as JSON text (what `--stats FILE.json` writes).
+/// The stats as JSON text: stats_json (stats_json.h) as `--stats FILE.json` holds it,
+/// without dfnconvert's read and write times.
 std::string stats_to_json(const TwoScaleStats& stats);
 
 }  // namespace dfn::mesher
