@@ -1,0 +1,107 @@
+// dfnconvert check: a volume mesh's validity and, with fractures, a coarse mesh or
+// --two-scale, the two-scale mesh contract.
+#include <iostream>
+
+#include "common.h"
+#include "commands.h"
+#include "dfnkit/io/fracture_list.h"
+#include "dfnkit/io/mesh_check.h"
+#include "dfnkit/io/two_scale_check.h"
+
+namespace dfnconvert {
+
+CLI::App* add_check_command(CLI::App& app, CheckCommandLine& cli) {
+  auto* check = app.add_subcommand(
+      "check",
+      "Check a volume mesh: positive volumes, conformity, no duplicate nodes; with --fractures, --coarse or "
+      "--two-scale also the two-scale mesh contract (fracture groups, boundaries, intersections, coarse ids, "
+      "skeleton, domain boundary)");
+  check->add_option("MESH", cli.mesh, "Mesh to check (any readable format)")->required()->check(CLI::ExistingFile);
+  auto* fractures_opt =
+      check->add_option("--fractures", cli.fractures,
+                        "Fracture list the mesh was made from (.json thesis configuration or list, .csv, .geo): "
+                        "every fracture needs a surface group whose vertices lie within --tol-dist of its plane")
+          ->check(CLI::ExistingFile);
+  check->add_option("--coarse", cli.coarse, "Coarse mesh the fine mesh refines: coarse ids, volumes, containment, boundary")
+      ->check(CLI::ExistingFile);
+  check->add_option("--tol-angle", cli.tol_angle,
+                    "TolAngle the mesh was made with, in radians (default: the JSON file's, else " +
+                        default_text(dfn::kDefaultTolAngle) +
+                        "): vertices that a TolAngle snap moved are accepted within 2 tan(TolAngle) x their longest "
+                        "edge")
+      ->check(CLI::Range(0.0, 1.5707963267948966));
+  check->add_option("--tol-dist", cli.tol_dist,
+                    "Largest distance of a fracture vertex to its plane (default: the JSON file's TolDist, else " +
+                        default_text(dfn::io::kDefaultCheckTolDist) + ")")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(fractures_opt);
+  check->add_option("--names", cli.names,
+                    "Group names: dfnkit (fracture_<i>, fracture_<i>_boundary, intersection_<i>_<j>) or dfnmesh "
+                    "(Fracture<i>, BCfrac<i>, fracIntersection_<i>_<j>); default dfnkit")
+      ->check(CLI::IsMember({"dfnkit", "dfnmesh"}));
+  check->add_flag("--renumber-duplicates", cli.renumber,
+                  "Renumber repeated fracture indices as `mesh --renumber-duplicates` does");
+  check->add_flag("--two-scale", cli.two_scale,
+                  "Run the two-scale check on the mesh alone (implied by --fractures and --coarse)");
+  return check;
+}
+
+namespace {
+
+// The fracture list of --fractures. A thesis configuration also carries TolDist and
+// TolAngle, which go to `o` (`tol_source` then names the file); its "Mesh" need not exist.
+dfn::io::FractureList read_check_fractures(const CheckCommandLine& cli, dfn::io::TwoScaleCheckOptions& o,
+                                           std::string& tol_source) {
+  if (dfn::io::fracture_format_from_path(cli.fractures) != dfn::io::FractureFormat::Json) {
+    dfn::io::FractureReadOptions fo;
+    fo.renumber_duplicate_indices = cli.renumber;
+    return dfn::io::read_fractures(cli.fractures, fo);
+  }
+  dfn::io::DfnConfigOptions co;
+  co.require_mesh_file = false;
+  co.fractures.renumber_duplicate_indices = cli.renumber;
+  dfn::io::DfnConfig cfg = dfn::io::read_dfn_config(cli.fractures, co);
+  if (cfg.tol_dist) {
+    o.tol_dist = *cfg.tol_dist;
+    tol_source = "TolDist of " + cli.fractures;
+  }
+  if (cfg.tol_angle) o.tol_angle = *cfg.tol_angle;
+  return std::move(cfg.fractures);
+}
+
+}  // namespace
+
+int run_check(const CheckCommandLine& cli) {
+  const dfn::io::Mesh mesh = read_with_progress(cli.mesh);
+  const dfn::io::MeshCheckReport report = dfn::io::check_mesh(mesh);
+  std::cout << cli.mesh << ":\n" << dfn::io::format_report(report);
+  if (!cli.two_scale && cli.fractures.empty() && cli.coarse.empty()) return report.ok() ? kOk : kBadInput;
+  dfn::io::TwoScaleCheckOptions o;
+  o.names = cli.names == "dfnmesh" ? dfn::io::GroupNames::Dfnmesh : dfn::io::GroupNames::Dfnkit;
+  std::optional<dfn::io::Mesh> coarse;
+  if (!cli.coarse.empty()) {
+    coarse = read_with_progress(cli.coarse);
+    o.coarse = &*coarse;
+  }
+  dfn::io::FractureList fractures;
+  std::string tol_source = "default";
+  if (!cli.fractures.empty()) {
+    fractures = read_check_fractures(cli, o, tol_source);
+    o.fractures = &fractures;
+  }
+  if (cli.tol_angle >= 0) o.tol_angle = cli.tol_angle;
+  if (cli.tol_dist >= 0) {
+    o.tol_dist = cli.tol_dist;
+    tol_source = "--tol-dist";
+  }
+  const dfn::io::TwoScaleCheckReport two = dfn::io::check_two_scale_mesh(mesh, o);
+  std::cout << "two-scale check of " << cli.mesh;
+  if (!cli.coarse.empty()) std::cout << " against coarse mesh " << cli.coarse;
+  if (!cli.fractures.empty())
+    std::cout << " with fractures " << cli.fractures << " (" << fractures.fractures.size() << " fractures, tol_dist "
+              << o.tol_dist << " from " << tol_source << ")";
+  std::cout << ", " << dfn::io::to_string(o.names) << " names:\n" << dfn::io::format_report(two);
+  return report.ok() && two.ok() ? kOk : kBadInput;
+}
+
+}  // namespace dfnconvert

@@ -1,0 +1,47 @@
+#pragma once
+// dfnconvert's subcommands: for each, what its command line holds, the function that
+// declares its options on the app (in help order), and the function that runs it and
+// returns the exit code (common.h). Errors are thrown; main maps them to exit codes.
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "dfnkit/io/fracture_json.h"
+#include "dfnkit/mesher/parameters.h"
+
+namespace dfnconvert {
+
+// --- convert ------------------------------------------------------------------------------
+struct ConvertCommandLine {
+  std::string in, out, format;
+  bool binary = false, ascii = false;
+};
+CLI::App* add_convert_command(CLI::App& app, ConvertCommandLine& cli);
+int run_convert(const ConvertCommandLine& cli);
+
+// --- check --------------------------------------------------------------------------------
+struct CheckCommandLine {
+  std::string mesh, fractures, coarse, names = "dfnkit";
+  double tol_dist = -1, tol_angle = -1;  ///< -1: not given
+  bool two_scale = false, renumber = false;
+};
+CLI::App* add_check_command(CLI::App& app, CheckCommandLine& cli);
+int run_check(const CheckCommandLine& cli);
+
+// --- mesh ---------------------------------------------------------------------------------
+struct MeshCommandLine {
+  std::string config, coarse, box, cells, cell_type = "hex", fractures, out, limit, names = "dfnkit", stats, format;
+  double tol_dist = -1, tol_angle = -1, min_dihedral = -1;  ///< -1: not given
+  int pre_refine = -1;                                      ///< -1: not given
+  bool binary = false, quality = false, renumber = false;
+};
+CLI::App* add_mesh_command(CLI::App& app, MeshCommandLine& cli);
+int run_mesh(const MeshCommandLine& cli);
+
+/// The mesher's parameters: the defaults, then the configuration file's values (TolDist,
+/// TolAngle), then the command line's. No progress callback.
+dfn::mesher::Parameters mesh_parameters(const std::optional<dfn::io::DfnConfig>& config, const MeshCommandLine& cli);
+
+}  // namespace dfnconvert

@@ -1,0 +1,34 @@
+// dfnconvert convert: a mesh from one format to another.
+#include "common.h"
+#include "commands.h"
+
+namespace dfnconvert {
+
+CLI::App* add_convert_command(CLI::App& app, ConvertCommandLine& cli) {
+  auto* convert = app.add_subcommand("convert", "Convert a mesh between .msh 2.2/4.1, .vtu and Exodus II");
+  convert->add_option("IN", cli.in, "Input mesh (.msh 2.2 or 4.1, ASCII or binary; .vtu; .exo); format detected from its content")
+      ->required()
+      ->check(CLI::ExistingFile);
+  convert->add_option("OUT", cli.out, "Output mesh")->required();
+  convert->add_option("--format", cli.format,
+                      "Output format: msh22, msh41, vtu, exo (default: from OUT's extension, .msh = msh41)")
+      ->check(CLI::IsMember({"msh22", "msh41", "msh", "vtu", "exo"}));
+  auto* binary_flag = convert->add_flag("--binary", cli.binary, "Binary .msh (default: ASCII .msh; VTU is binary by default)");
+  convert->add_flag("--ascii", cli.ascii, "ASCII VTU (default: raw appended binary)")->excludes(binary_flag);
+  return convert;
+}
+
+int run_convert(const ConvertCommandLine& cli) {
+  dfn::io::MeshWriteOptions o;
+  if (!cli.format.empty()) o.format = *dfn::io::parse_mesh_format(cli.format);
+  else o.format = dfn::io::format_from_extension(cli.out);
+  o.binary = cli.binary;
+  o.ascii = cli.ascii;
+  const dfn::io::Mesh mesh = read_with_progress(cli.in);
+  Progress p("writing " + cli.out);
+  o.progress = p.callback();
+  dfn::io::write_mesh(mesh, cli.out, o);
+  return kOk;
+}
+
+}  // namespace dfnconvert

@@ -1,0 +1,225 @@
+// dfnconvert mesh: thesis Algorithm 3.7.1 on a coarse mesh (a file, a box, or the thesis
+// configuration's) and a fracture list (a file, or the configuration's); the configuration's
+// values first, then the command line's.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "common.h"
+#include "commands.h"
+#include "dfnkit/io/atomic_file.h"
+#include "dfnkit/io/box.h"
+#include "dfnkit/io/fracture_list.h"
+#include "dfnkit/mesher/coarse_mesh.h"
+#include "dfnkit/mesher/stats_json.h"
+#include "dfnkit/mesher/two_scale_mesh.h"
+#include "dfnkit/mesher/uniform_refinement.h"
+
+namespace dfnconvert {
+
+CLI::App* add_mesh_command(CLI::App& app, MeshCommandLine& cli) {
+  auto* mesh = app.add_subcommand(
+      "mesh", "Insert fractures into a coarse mesh and write the two-scale tetrahedral mesh (thesis Algorithm 3.7.1)");
+  mesh->add_option("CONFIG", cli.config,
+                   "Thesis JSON configuration (Appendix A: PZGenGrid or Mesh, TolDist, TolAngle, PreRefine, Fractures)")
+      ->check(CLI::ExistingFile);
+  auto* coarse_opt = mesh->add_option("--coarse", cli.coarse, "Coarse mesh file (.msh, .vtu, .exo); overrides the config")
+                         ->check(CLI::ExistingFile);
+  auto* box_opt = mesh->add_option("--box", cli.box, "Generate a box coarse mesh: X0,Y0,Z0,X1,Y1,Z1")->excludes(coarse_opt);
+  mesh->add_option("--cells", cli.cells, "Cells of the box along x, y, z: NX,NY,NZ (default 1,1,1)")->needs(box_opt);
+  mesh->add_option("--cell-type", cli.cell_type, "Box cells: hex, tet, prism or pyramid")
+      ->check(CLI::IsMember({"hex", "tet", "prism", "pyramid"}))
+      ->capture_default_str()
+      ->needs(box_opt);
+  mesh->add_option("--fractures", cli.fractures, "Fracture list (.json, .csv, .geo); overrides the config's")
+      ->check(CLI::ExistingFile);
+  mesh->add_option("--limit", cli.limit, "Limit of every fracture: recovered, extended or truncated (default: the file's)")
+      ->check(CLI::IsMember({"recovered", "extended", "truncated"}));
+  mesh->add_option("--tol-dist", cli.tol_dist,
+                   "TolDist: snap intersections closer than this to a rib end (default: config, else " +
+                       default_text(dfn::kDefaultTolDist) + ")")
+      ->check(CLI::NonNegativeNumber);
+  mesh->add_option("--tol-angle", cli.tol_angle,
+                   "TolAngle in radians: snap points that would make smaller angles (default: config, else " +
+                       default_text(dfn::kDefaultTolAngle) + ")")
+      ->check(CLI::Range(0.0, 1.5707963267948966));
+  mesh->add_option("--min-dihedral", cli.min_dihedral,
+                   "Radians: a polyhedron whose cut would make a smaller internal dihedral angle with its faces "
+                   "is broken down to tetrahedra and its cut meshed again (thesis 3.3.2; default " +
+                       default_text(dfn::mesher::kDefaultMinDihedral) + ": only cuts that cannot be meshed are)")
+      ->check(CLI::Range(0.0, 1.5707963267948966));
+  mesh->add_option("--pre-refine", cli.pre_refine, "Uniform refinements of the coarse mesh first (default: config, else 0)")
+      ->check(CLI::Range(0, 6));
+  mesh->add_option("--names", cli.names, "Group names: dfnkit, or dfnmesh (the original tool's)")
+      ->check(CLI::IsMember({"dfnkit", "dfnmesh"}))
+      ->capture_default_str();
+  mesh->add_flag("--renumber-duplicates", cli.renumber,
+                 "Give repeated fracture indices the smallest unused index (with a warning) instead of failing");
+  mesh->add_flag("--quality", cli.quality, "Quality refinement inside polyhedra (TetGen -q, interior points only)");
+  mesh->add_option("-o,--output", cli.out, "Output mesh (.msh, .vtu, .exo; default: CONFIG with .msh)");
+  mesh->add_option("--format", cli.format, "Output format: msh22, msh41, vtu or exo (default: from the extension)")
+      ->check(CLI::IsMember({"msh22", "msh41", "vtu", "exo"}));
+  mesh->add_flag("--binary", cli.binary, "Binary .msh");
+  mesh->add_option("--stats", cli.stats, "Write timings per stage, counts and quality to this JSON file");
+  return mesh;
+}
+
+dfn::mesher::Parameters mesh_parameters(const std::optional<dfn::io::DfnConfig>& config, const MeshCommandLine& cli) {
+  dfn::mesher::Parameters p;
+  if (config && config->tol_dist) p.tol_dist = *config->tol_dist;
+  if (config && config->tol_angle) p.tol_angle = *config->tol_angle;
+  if (cli.tol_dist >= 0) p.tol_dist = cli.tol_dist;
+  if (cli.tol_angle >= 0) p.tol_angle = cli.tol_angle;
+  if (cli.min_dihedral >= 0) p.min_dihedral = cli.min_dihedral;
+  p.names = cli.names == "dfnmesh" ? dfn::mesher::OutputNames::Dfnmesh : dfn::mesher::OutputNames::Dfnkit;
+  p.quality = cli.quality;
+  return p;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// The coarse mesh to refine, what to call it in the summary, and the preparation's warnings.
+struct CoarseInput {
+  dfn::io::Mesh mesh;
+  std::string name;
+  bool generated = false;  // by the box generator: valid by construction, not re-checked
+  std::vector<std::string> warnings;
+};
+
+// --box X0,Y0,Z0,X1,Y1,Z1 with --cells and --cell-type.
+dfn::io::Mesh box_mesh(const MeshCommandLine& cli) {
+  // Six numbers: the lower corner, then the upper one.
+  std::size_t third = 0;
+  for (int k = 0; k < 3 && third != std::string::npos; ++k) {
+    third = cli.box.find(',', third);
+    if (third != std::string::npos) ++third;
+  }
+  if (third == std::string::npos) throw CLI::ValidationError("--box", "expects X0,Y0,Z0,X1,Y1,Z1");
+  const auto lo = number_triple(cli.box.substr(0, third - 1), "--box");
+  const auto hi = number_triple(cli.box.substr(third), "--box");
+  dfn::io::BoxSpec spec;
+  spec.min = {lo[0], lo[1], lo[2]};
+  spec.max = {hi[0], hi[1], hi[2]};
+  if (!cli.cells.empty()) spec.cells = integer_triple(cli.cells, "--cells");
+  spec.type = dfn::io::cell_type_from_box_name(cli.cell_type);
+  return dfn::io::generate_box(spec);
+}
+
+// The coarse mesh: --coarse, --box, or the config's PZGenGrid or Mesh; then PreRefine. A
+// file is checked as mesher input (orientation, conformity); a generated box is not.
+CoarseInput coarse_mesh(const MeshCommandLine& cli, const std::optional<dfn::io::DfnConfig>& cfg) {
+  CoarseInput c;
+  if (!cli.coarse.empty()) {
+    c.mesh = read_with_progress(cli.coarse);
+    c.name = cli.coarse;
+  } else if (!cli.box.empty()) {
+    c.mesh = box_mesh(cli);
+    c.name = "box " + cli.box;
+    c.generated = true;
+  } else if (cfg && cfg->grid) {
+    dfn::io::BoxSpec spec;
+    spec.min = cfg->grid->box.min;
+    spec.max = cfg->grid->box.max;
+    spec.cells = cfg->grid->cells;
+    spec.type = cfg->grid->cell_type;
+    c.mesh = dfn::io::generate_box(spec);
+    c.name = cli.config + " (PZGenGrid)";
+    c.generated = true;
+  } else if (cfg && !cfg->mesh.empty()) {
+    c.mesh = read_with_progress(cfg->mesh);
+    c.name = cfg->mesh;
+  } else {
+    throw CLI::ValidationError("mesh", "no coarse mesh: give CONFIG with PZGenGrid or Mesh, --coarse, or --box");
+  }
+  const int pre_refine = cli.pre_refine >= 0 ? cli.pre_refine : (cfg ? cfg->pre_refine : 0);
+  if (pre_refine > 0) c.mesh = dfn::mesher::refine_uniformly(c.mesh, pre_refine);
+  if (!c.generated) c.warnings = dfn::mesher::prepare_coarse_mesh(c.mesh).warnings;
+  return c;
+}
+
+// The fractures: --fractures, else the config's; every limit set by --limit when given.
+dfn::io::FractureList fracture_list(const MeshCommandLine& cli, const std::optional<dfn::io::DfnConfig>& cfg) {
+  dfn::io::FractureList fractures;
+  dfn::io::FractureReadOptions fro;
+  fro.renumber_duplicate_indices = cli.renumber;
+  if (!cli.fractures.empty()) fractures = dfn::io::read_fractures(cli.fractures, fro);
+  else if (cfg) fractures = cfg->fractures;
+  else throw CLI::ValidationError("mesh", "no fractures: give CONFIG or --fractures");
+  if (!cli.limit.empty()) {
+    const dfn::FractureLimit limit = *dfn::parse_fracture_limit(cli.limit);  // --limit checked the name
+    for (auto& f : fractures.fractures) f.limit = limit;
+  }
+  return fractures;
+}
+
+// -o OUT, else CONFIG with .msh.
+std::string output_path(const MeshCommandLine& cli) {
+  if (!cli.out.empty()) return cli.out;
+  if (cli.config.empty()) throw CLI::ValidationError("mesh", "-o OUT is required without CONFIG");
+  const std::size_t dot = cli.config.find_last_of('.');
+  return (dot == std::string::npos ? cli.config : cli.config.substr(0, dot)) + ".msh";
+}
+
+// --stats: the mesher's stats with the reader's and writer's times first in "seconds" (they
+// belong to the command, not the library).
+void write_stats(const std::string& path, const dfn::mesher::TwoScaleStats& stats, double seconds_read,
+                 double seconds_write) {
+  nlohmann::ordered_json json = dfn::mesher::stats_json(stats);
+  nlohmann::ordered_json seconds = {{"read", seconds_read}, {"write", seconds_write}};
+  seconds.update(json["seconds"]);
+  json["seconds"] = std::move(seconds);
+  dfn::io::AtomicOutputFile f(path);
+  f.stream() << dfn::mesher::json_text(json);
+  f.commit();
+}
+
+void print_summary(const std::string& out_path, const CoarseInput& coarse, const dfn::io::FractureList& fractures,
+                   const dfn::mesher::TwoScaleStats& st) {
+  for (const auto& w : fractures.warnings) std::cerr << "dfnconvert: warning: " << w << '\n';
+  for (const auto& w : coarse.warnings) std::cerr << "dfnconvert: warning: " << w << '\n';
+  for (const auto& w : st.warnings) std::cerr << "dfnconvert: warning: " << w << '\n';
+  std::cerr << "dfnconvert: " << out_path << ": " << st.tetrahedra << " tetrahedra in " << st.coarse_elements
+            << " coarse elements (" << coarse.name << "), " << fractures.fractures.size() << " fractures, "
+            << st.fracture_triangles << " fracture triangles, " << st.intersection_edges
+            << " intersection edges; gamma min " << st.gamma_min << " mean " << st.gamma_mean << '\n';
+}
+
+}  // namespace
+
+int run_mesh(const MeshCommandLine& cli) {
+  const auto t_read = Clock::now();
+  const bool tty = stderr_is_terminal();
+  std::optional<dfn::io::DfnConfig> cfg;
+  if (!cli.config.empty()) {
+    dfn::io::DfnConfigOptions co;
+    co.require_mesh_file = cli.coarse.empty() && cli.box.empty();
+    co.fractures.renumber_duplicate_indices = cli.renumber;
+    cfg = dfn::io::read_dfn_config(cli.config, co);
+  }
+  const CoarseInput coarse = coarse_mesh(cli, cfg);
+  const dfn::io::FractureList fractures = fracture_list(cli, cfg);
+  dfn::mesher::Parameters parameters = mesh_parameters(cfg, cli);
+  if (tty) parameters.progress = [](const std::string& s) { std::fprintf(stderr, "\r\033[Kdfnconvert: %s", s.c_str()); };
+  const std::string out_path = output_path(cli);
+  dfn::io::MeshWriteOptions wo;
+  wo.format = !cli.format.empty() ? *dfn::io::parse_mesh_format(cli.format) : dfn::io::format_from_extension(out_path);
+  wo.binary = cli.binary;
+  const double seconds_read = seconds_since(t_read);
+  const dfn::mesher::TwoScaleResult result = dfn::mesher::build_two_scale_mesh(coarse.mesh, fractures, parameters);
+  if (tty) std::fprintf(stderr, "\r\033[K");
+  const auto t_write = Clock::now();
+  {
+    Progress p("writing " + out_path);
+    wo.progress = p.callback();
+    dfn::io::write_mesh(result.mesh, out_path, wo);
+  }
+  const double seconds_write = seconds_since(t_write);
+  print_summary(out_path, coarse, fractures, result.stats);
+  if (!cli.stats.empty()) write_stats(cli.stats, result.stats, seconds_read, seconds_write);
+  return kOk;
+}
+
+}  // namespace dfnconvert
