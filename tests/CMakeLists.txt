@@ -73,3 +73,11 @@ foreach(module skeleton_mesh polyhedra uniform_refinement tetrahedral_split
     dfnkit_add_test(${module} dfnkit::mesher dfnkit::converters)
   endif()
 endforeach()
+
+# The layout rules of docs/architecture.md (layers, file and function sizes, no path beside the
+# repository), on the tracked files.
+find_program(DFNKIT_GIT git)
+if(DFNKIT_GIT AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  add_test(NAME "structure: layers, sizes and a repository that stands alone"
+           COMMAND ${DFNKIT_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/check_structure.py ${PROJECT_SOURCE_DIR})
+endif()

@@ -157,7 +157,7 @@ void mesh_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>
     // Thesis 3.3.2: revert (nothing of P's cut is added yet), break P down to tetrahedra
     // and retry there, when it can be.
     if (retry && (sharp || !pc.failure.empty()) &&
-        plan_retry(m, f, s, P, cut_faces[i], sharp, options.tol_dist, *retry))
+        plan_retry(m, f, s, P, cut_faces[i], sharp, options, *retry))
       continue;
     if (!pc.failure.empty()) {
       leave_out(f, coarse, pc);

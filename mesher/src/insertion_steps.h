@@ -163,9 +163,6 @@ struct Apex {
   Point3 point;
 };
 
-/// The smallest gamma a cone of a polyhedron broken down to tetrahedra may have.
-constexpr double kMinApexGamma = 1e-3;
-
 /// What the first meshing of a cut asks for: polyhedra to break down to tetrahedra and mesh
 /// again (their cut left unmeshed), and the fracture's nodes on their shells.
 struct Retry {
@@ -178,7 +175,7 @@ struct Retry {
 /// Plans the retry of polyhedron P (its cut faces `cfs`, intersection points decided) in
 /// `retry`, when it can be broken down; returns whether it was.
 bool plan_retry(const SkeletonMesh& m, const Fracture& f, const Scratch& s, Index P, const std::vector<CutFace>& cfs,
-                bool for_angle, double tol_dist, Retry& retry);
+                bool for_angle, const InsertionOptions& options, Retry& retry);
 /// Breaks the planned polyhedra down to tetrahedra and meshes the cut again inside them.
 void retry_in_tetrahedra(SkeletonMesh& m, Fracture& f, const Retry& retry, const InsertionOptions& options);
 

@@ -28,13 +28,14 @@ std::vector<Index> vertices_of(const Triangles& tris) {
 // snapping, see retry_in_tetrahedra); a vertex on the fracture is not used (its cones would
 // cut the shell's faces out whole). The best smallest gamma wins.
 Apex tetrahedra_apex(const SkeletonMesh& m, const Triangles& tris, const std::vector<std::uint8_t>& on_surface,
-                     const Scratch& s, const kernel::PlaneClassifier& plane, double tol_dist) {
+                     const Scratch& s, const kernel::PlaneClassifier& plane, double tol_dist,
+                     double min_apex_gamma) {
   const std::vector<Index> vertices = vertices_of(tris);
   Apex best;
   if (vertices.size() <= 4) return best;  // a tetrahedron already
   for (Index w : vertices)
     if (!on_surface[w] && std::size_t(w) >= s.side.size()) return best;  // not classified (not expected)
-  double best_quality = kMinApexGamma;
+  double best_quality = min_apex_gamma;
   // The quality of the cones from d (shell vertex v, or kNone), or -1 when they do not do.
   auto quality = [&](const Point3& d, Index v, Side side) {
     double worst = 2;
@@ -195,7 +196,7 @@ void mark_cut_ribs(const SkeletonMesh& m, const std::vector<Index>& tets, Scratc
 }  // namespace
 
 bool plan_retry(const SkeletonMesh& m, const Fracture& f, const Scratch& s, Index P, const std::vector<CutFace>& cfs,
-                bool for_angle, double tol_dist, Retry& retry) {
+                bool for_angle, const InsertionOptions& options, Retry& retry) {
   std::vector<OrientedFace> shell;
   Triangles shell_tris;
   outward_shell_triangles(m, P, shell, shell_tris);
@@ -207,7 +208,8 @@ bool plan_retry(const SkeletonMesh& m, const Fracture& f, const Scratch& s, Inde
   // breaking down, does not have (a fold).
   for (const auto& t : shell_tris)
     if (on_surface[t[0]] && on_surface[t[1]] && on_surface[t[2]]) return false;
-  const Apex apex = tetrahedra_apex(m, shell_tris, on_surface, s, f.polygon.plane(), tol_dist);
+  const Apex apex =
+      tetrahedra_apex(m, shell_tris, on_surface, s, f.polygon.plane(), options.tol_dist, options.min_apex_gamma);
   if (!apex.found) return false;
   retry.polyhedra.push_back(P);
   retry.apex.push_back(apex);

@@ -34,20 +34,7 @@ FractureStats fracture_stats(const Fracture& f) {
   FractureStats fs;
   fs.index = f.index;
   fs.limit = to_string(f.limit);
-  fs.straddling_ribs = f.straddling_ribs;
-  fs.in_bounds_ribs = f.in_bounds_ribs;
-  fs.no_rib_crossing = f.no_rib_crossing;
-  fs.cut_polyhedra = f.cut_polyhedra;
-  fs.split_ribs = f.split_ribs;
-  fs.snapped_points = f.snapped_points;
-  fs.angle_snaps = f.angle_snaps;
-  fs.refined_faces = f.refined_faces;
-  fs.sub_polygons = f.sub_polygons;
-  fs.collapsed_sub_polygons = f.collapsed_sub_polygons;
-  fs.incorporated_faces = f.incorporated_faces;
-  fs.new_triangles = f.new_triangles;
-  fs.retried_polyhedra = f.retried_polyhedra;
-  fs.retried_for_angle = f.retried_for_angle;
+  static_cast<InsertionCounts&>(fs) = f;  // the insertion's report, as it is
   return fs;
 }
 

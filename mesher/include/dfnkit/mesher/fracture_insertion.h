@@ -25,17 +25,9 @@ namespace dfn::mesher {
 /// min_dihedral, and its retry min_apex_gamma.
 using InsertionOptions = Parameters;
 
-/// A fracture and what its insertion did.
-struct Fracture {
-  int index = 0;  ///< the user's fracture index
-  FractureLimit limit = FractureLimit::Truncated;
-  int material_id = 100;
-  kernel::FracturePolygon polygon;
-  /// Faces making up the fracture surface (youngest when added; expand with
-  /// SkeletonMesh::youngest_faces when they have been refined since).
-  std::vector<Index> surface;
-
-  // What the insertion found, for stats and reports.
+/// What one fracture's insertion counted: the report of insert_fracture, which the stats
+/// embed as they are (FractureStats derives from it).
+struct InsertionCounts {
   std::size_t straddling_ribs = 0;   ///< youngest ribs with ends on both sides of the plane
   std::size_t in_bounds_ribs = 0;    ///< of those, ribs that cross the polygon itself
   /// No straddling rib crosses the polygon (thesis chapter 5's first limitation): the
@@ -56,6 +48,18 @@ struct Fracture {
   /// meshed).
   std::size_t retried_polyhedra = 0;
   std::size_t retried_for_angle = 0;
+};
+
+/// A fracture and what its insertion did.
+struct Fracture : InsertionCounts {
+  int index = 0;  ///< the user's fracture index
+  FractureLimit limit = FractureLimit::Truncated;
+  int material_id = 100;
+  kernel::FracturePolygon polygon;
+  /// Faces making up the fracture surface (youngest when added; expand with
+  /// SkeletonMesh::youngest_faces when they have been refined since).
+  std::vector<Index> surface;
+
   std::vector<std::string> warnings;
 
   explicit Fracture(kernel::FracturePolygon p) : polygon(std::move(p)) {}

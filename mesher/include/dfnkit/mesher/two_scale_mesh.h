@@ -21,6 +21,7 @@
 
 #include "dfnkit/mesh/fracture_spec.h"
 #include "dfnkit/mesh/mesh.h"
+#include "dfnkit/mesher/fracture_insertion.h"
 #include "dfnkit/mesher/parameters.h"
 
 namespace dfn::mesher {
@@ -29,15 +30,11 @@ namespace dfn::mesher {
 using TwoScaleOptions = Parameters;
 
 /// One fracture's figures, for --stats.
-struct FractureStats {
+struct FractureStats : InsertionCounts {
   int index = 0;
   std::string limit;  ///< the limit applied
   double seconds = 0;
-  std::size_t straddling_ribs = 0, in_bounds_ribs = 0, cut_polyhedra = 0, split_ribs = 0,
-              snapped_points = 0, angle_snaps = 0, refined_faces = 0, sub_polygons = 0, collapsed_sub_polygons = 0,
-              incorporated_faces = 0, new_triangles = 0, surface_triangles = 0, boundary_edges = 0,
-              retried_polyhedra = 0, retried_for_angle = 0;
-  bool no_rib_crossing = false;  ///< crossed no rib: meshed in the polyhedra it lies in (small_fracture.h)
+  std::size_t surface_triangles = 0, boundary_edges = 0;  ///< of the final surface
 };
 
 /// A pair of fractures and how their contact was decided (exactly, then within TolDist).
