@@ -1,5 +1,6 @@
 #include "dfnkit/io/box.h"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <initializer_list>
@@ -25,7 +26,8 @@ namespace {
 
 constexpr int kCentre = 8;
 
-constexpr int kHex[1][8] = {{0, 1, 3, 2, 4, 5, 7, 6}};
+// The hexahedron as itself: the model's corner of each bit position (cell_type.h).
+constexpr const std::array<int, 8>& kHex = kHexCornerOfBits;
 
 // Kuhn split along corner 0 -> 7: tetrahedron (0, e_a, e_a + e_b, 7) for each axis
 // permutation (a, b, c); odd permutations swap their middle corners to stay positive.
@@ -265,7 +267,7 @@ Mesh generate_box(const BoxSpec& spec) {
 
   // 3D cells: the table of the type, as offsets from the cell's corner 0 (-1: centre node).
   {
-    const int* table = type == CellType::Hexahedron    ? &kHex[0][0]
+    const int* table = type == CellType::Hexahedron    ? kHex.data()
                        : type == CellType::Tetrahedron ? &kTet[0][0]
                        : type == CellType::Prism       ? &kPrism[0][0]
                                                        : &kPyramid[0][0];
