@@ -55,16 +55,7 @@ if [[ $what == table42 || $what == all ]]; then
   echo "| m | fractures | tetrahedra | median s | peak MiB |"
   echo "|---|---|---|---|---|"
   for m in 1 3 5 7 9 11 13 15 17 19 21 23 25 27 28; do
-    python3 - "$m" >"$work/t42.csv" <<'PY'
-import sys
-m = int(sys.argv[1]); lo, hi = -0.01, 1.01
-print("0,0,0,1,1,1")
-for j in range(m):
-    c = (j + 0.5) / m
-    print(",".join(map(repr, [c, lo, lo, c, hi, lo, c, hi, hi, c, lo, hi])))
-    print(",".join(map(repr, [lo, c, lo, hi, c, lo, hi, c, hi, lo, c, hi])))
-    print(",".join(map(repr, [lo, lo, c, hi, lo, c, hi, hi, c, lo, hi, c])))
-PY
+    python3 bench/table42_csv.py "$m" >"$work/t42.csv"
     out=$(measure "$exe" mesh --box 0,0,0,1,1,1 --cells 3,3,3 --fractures "$work/t42.csv" --limit truncated \
       -o "$work/t42.msh" --binary --stats "$work/t42.json")
     tets=$(python3 -c "import json;print(json.load(open('$work/t42.json'))['counts']['tetrahedra'])")

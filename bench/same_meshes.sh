@@ -45,16 +45,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 printf '%s\n' "-1,-1,-1,1,1,1" "1.05,1.15,-1.2,-1.1,1.05,1.05,1.05,-1.2,1.15" >"$tmp/t41.csv"
 run table41_n64 --box -1,-1,-1,1,1,1 --cells 64,64,64 --fractures "$tmp/t41.csv" --limit extended
-python3 - 28 >"$tmp/t42.csv" <<'PY'
-import sys
-m = int(sys.argv[1]); lo, hi = -0.01, 1.01
-print("0,0,0,1,1,1")
-for j in range(m):
-    c = (j + 0.5) / m
-    print(",".join(map(repr, [c, lo, lo, c, hi, lo, c, hi, hi, c, lo, hi])))
-    print(",".join(map(repr, [lo, c, lo, hi, c, lo, hi, c, hi, lo, c, hi])))
-    print(",".join(map(repr, [lo, lo, c, hi, lo, c, hi, hi, c, lo, hi, c])))
-PY
+python3 bench/table42_csv.py 28 >"$tmp/t42.csv"
 run table42_m28 --box 0,0,0,1,1,1 --cells 3,3,3 --fractures "$tmp/t42.csv" --limit truncated
 "$exe" mesh examples/appendix_a.json -o "$out/appendix_a.msh" --binary --stats "$out/appendix_a.json" >/dev/null 2>&1
 python3 -c "
