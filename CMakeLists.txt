@@ -20,6 +20,12 @@ option(DFNKIT_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(DFNKIT_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(DFNKIT_BUILD_EXAMPLES "Build the example programs" ON)
 
+# A compiler cache when the machine has one (developers' machines; a fresh one has none).
+find_program(DFNKIT_CCACHE ccache)
+if(DFNKIT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${DFNKIT_CCACHE})
+endif()
+
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL 5.5 REQUIRED)
 
