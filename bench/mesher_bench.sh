@@ -75,7 +75,9 @@ fi
 if [[ $what == case4 || $what == all ]]; then
   cfg=tests/data/dfnmesh/examples/flemisch_benchmark/fl_case4.json
   echo "## Berre case 4, fl_case4.json (PreRefine 1, 52 fractures), whole run"
-  out=$(measure "$exe" mesh "$cfg" --renumber-duplicates -o "$work/c4.msh" --binary --stats "$work/c4.json")
+  # 14 of its truncated fractures cover no coarse cell and get no surface, as in the original
+  # tool: --allow-empty-fractures keeps the run the same as before that became an error.
+  out=$(measure "$exe" mesh "$cfg" --renumber-duplicates --allow-empty-fractures -o "$work/c4.msh" --binary --stats "$work/c4.json")
   tets=$(python3 -c "import json;print(json.load(open('$work/c4.json'))['counts']['tetrahedra'])")
   echo "| tetrahedra $tets | median ${out% *} s | peak ${out#* } MiB |"
 fi

@@ -54,7 +54,8 @@ set_tests_properties("package: find_package(dfnkit) from an installed tree" PROP
 add_executable(test_dfnconvert test_dfnconvert.cpp $<TARGET_OBJECTS:dfnkit_test_main>)
 target_link_libraries(test_dfnconvert PRIVATE Catch2::Catch2)
 target_compile_definitions(test_dfnconvert PRIVATE DFNCONVERT="$<TARGET_FILE:dfnconvert>"
-                           DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
+                           DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
+                           DFNKIT_TEST_DATA="${DFNKIT_TEST_DATA}")
 add_dependencies(test_dfnconvert dfnconvert)
 catch_discover_tests(test_dfnconvert TEST_PREFIX "dfnconvert: ")
 

@@ -415,3 +415,74 @@ TEST_CASE("dfnconvert mesh refuses bad input without writing anything") {
   CHECK(badbox.code == 2);
   CHECK_FALSE(fs::exists(out));
 }
+
+namespace {
+// The "surface_triangles" of every fracture in a --stats file, in list order.
+std::vector<long> surface_triangles(const std::string& stats) {
+  std::ifstream f(stats);
+  const std::string json((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::vector<long> out;
+  const std::string key = "\"surface_triangles\":";
+  for (std::size_t at = json.find(key); at != std::string::npos; at = json.find(key, at + 1))
+    out.push_back(std::stol(json.substr(at + key.size())));
+  return out;
+}
+}  // namespace
+
+TEST_CASE("dfnconvert mesh: CSV fractures default to recovered; Berre case 3 keeps all 8") {
+  const fs::path d = scratch() / "mesh_keep";
+  fs::create_directories(d);
+  const std::string csv = std::string(DFNKIT_TEST_DATA) + "/berre2021/csv/case3.csv";
+  const std::string box = "mesh --box 0,0,0,1,2.25,1 --cells 4,9,4 --fractures " + csv;
+  const std::string out = (d / "case3.msh").string(), stats = (d / "case3.json").string();
+  fs::remove(out);
+  const Run r = run(box + " -o " + out + " --stats " + stats);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  const std::vector<long> tri = surface_triangles(stats);
+  REQUIRE(tri.size() == 8);
+  for (long t : tri) CHECK(t > 0);
+  CHECK_THAT(r.out, Catch::Contains("8 fractures (8 meshed, 0 dropped)"));
+  // Truncated, 5 of them cover no coarse cell: exit 1, each named, nothing written.
+  const std::string out_t = (d / "case3_truncated.msh").string();
+  fs::remove(out_t);
+  const Run t = run(box + " --limit truncated -o " + out_t);
+  INFO(t.out);
+  CHECK(t.code == 1);
+  CHECK_THAT(t.out, Catch::Contains("fracture 1 (" + csv + ":3, limit truncated) has no surface: truncated") &&
+                        Catch::Contains("fracture 7 (" + csv + ":9, limit truncated)") &&
+                        Catch::Contains("5 of 8 fractures have no surface"));
+  CHECK_FALSE(fs::exists(out_t));
+  // --help says which limit applies by default.
+  const Run help = run("mesh --help");
+  CHECK_THAT(help.out, Catch::Contains("CSV and .geo recovered") && Catch::Contains("--allow-empty-fractures"));
+}
+
+TEST_CASE("dfnconvert mesh: a fracture outside the box is an error unless --allow-empty-fractures") {
+  const fs::path d = scratch() / "mesh_empty";
+  fs::create_directories(d);
+  const std::string csv = (d / "outside.csv").string();
+  write_file(csv,
+             "0.1,0.1,0.5,0.9,0.1,0.5,0.9,0.9,0.5,0.1,0.9,0.5\n"
+             "2.1,0.1,0.5,2.9,0.1,0.5,2.9,0.9,0.5,2.1,0.9,0.5\n");  // beyond x = 1
+  const std::string out = (d / "out.msh").string(), stats = (d / "stats.json").string();
+  fs::remove(out);
+  const std::string cmd = "mesh --box 0,0,0,1,1,1 --cells 2,2,2 --fractures " + csv + " -o " + out;
+  const Run r = run(cmd);
+  INFO(r.out);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.out, Catch::Contains("fracture 1 (" + csv + ":2, limit recovered) has no surface:") &&
+                        Catch::Contains("outside the domain"));
+  CHECK_THAT(r.out, !Catch::Contains("fracture 0 ("));
+  CHECK_FALSE(fs::exists(out));
+  const Run a = run(cmd + " --allow-empty-fractures --stats " + stats);
+  INFO(a.out);
+  CHECK(a.code == 0);
+  CHECK(fs::exists(out));
+  CHECK_THAT(a.out, Catch::Contains("warning: fracture 1 (" + csv + ":2, limit recovered) has no surface") &&
+                        Catch::Contains("2 fractures (1 meshed, 1 dropped)"));
+  const std::vector<long> tri = surface_triangles(stats);
+  REQUIRE(tri.size() == 2);
+  CHECK(tri[0] > 0);
+  CHECK(tri[1] == 0);
+}

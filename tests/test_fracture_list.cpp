@@ -365,7 +365,7 @@ TEST_CASE("csv: the berre2021 files") {
       CHECK(c.fractures[k].index == int(k));
       CHECK(c.fractures[k].line == int(k) + 2);
       CHECK(c.fractures[k].material_id == 100 + int(k));
-      CHECK(c.fractures[k].limit == FractureLimit::Truncated);
+      CHECK(c.fractures[k].limit == FractureLimit::Recovered);  // CSV's default
     }
   }
   const FractureList c1 = read_fractures(test_data("berre2021/csv/case1.csv"));
@@ -375,6 +375,34 @@ TEST_CASE("csv: the berre2021 files") {
   CHECK(c4.fractures[0].corners[3] ==
         Point3{134.42835716196254, 99.99999999999991, 18.994906386025605});
   CHECK(c4.fractures[51].corners.size() == 21);
+}
+
+TEST_CASE("the default limit is the format's: recovered for CSV and .geo, truncated for JSON") {
+  CHECK(default_limit(FractureFormat::Csv) == FractureLimit::Recovered);
+  CHECK(default_limit(FractureFormat::Geo) == FractureLimit::Recovered);
+  CHECK(default_limit(FractureFormat::Json) == FractureLimit::Truncated);
+  const std::string row = "0,0,0.5,1,0,0.5,1,1,0.5,0,1,0.5\n";
+  CHECK(csv(row).fractures[0].limit == FractureLimit::Recovered);
+  const FractureList g = read_fractures(test_data("berre2021/geo/case1_mesh1k.geo"));
+  REQUIRE_FALSE(g.fractures.empty());
+  for (const auto& f : g.fractures) CHECK(f.limit == FractureLimit::Recovered);
+  const std::string list_form = R"({"fractures": [{"id": 0, "points": [[0,0,0.5],[1,0,0.5],[1,1,0.5]]}]})";
+  CHECK(parse_fractures(list_form, FractureFormat::Json, "t.json").fractures[0].limit == FractureLimit::Truncated);
+  const std::string thesis = R"({"Fractures": [{"Index": 0, "Nodes": [[0,0,0.5],[1,0,0.5],[1,1,0.5]]},
+    {"Index": 1, "Limit": "Erecovered", "Nodes": [[0,0,0.2],[1,0,0.2],[1,1,0.2]]}]})";
+  const FractureList t = parse_fractures(thesis, FractureFormat::Json, "t.json");
+  REQUIRE(t.fractures.size() == 2);
+  CHECK(t.fractures[0].limit == FractureLimit::Truncated);
+  CHECK(t.fractures[1].limit == FractureLimit::Recovered);
+  // An explicit default applies to every format, and a JSON fracture's Limit still wins.
+  FractureReadOptions o;
+  o.default_limit = FractureLimit::Extended;
+  CHECK(parse_fractures(row, FractureFormat::Csv, "t.csv", o).fractures[0].limit == FractureLimit::Extended);
+  const FractureList te = parse_fractures(thesis, FractureFormat::Json, "t.json", o);
+  CHECK(te.fractures[0].limit == FractureLimit::Extended);
+  CHECK(te.fractures[1].limit == FractureLimit::Recovered);
+  CHECK(o.limit_for(FractureFormat::Geo) == FractureLimit::Extended);
+  CHECK(FractureReadOptions{}.limit_for(FractureFormat::Json) == FractureLimit::Truncated);
 }
 
 TEST_CASE("csv: comments and blank lines and spaces and padding and options") {

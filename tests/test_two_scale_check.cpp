@@ -138,7 +138,9 @@ FractureList fractures_from_csv() {
   dfn::test_io::spit(p.string(),
                      "0,0,0.5, 1,0,0.5, 1,1,0.5, 0,1,0.5\n"
                      "0.5,0,0, 0.5,1,0, 0.5,1,1, 0.5,0,1\n");
-  FractureList f = read_fractures(p.string());
+  FractureReadOptions o;
+  o.default_limit = dfn::FractureLimit::Truncated;  // the checks below were written for it
+  FractureList f = read_fractures(p.string(), o);
   REQUIRE(f.fractures.size() == 2);
   REQUIRE(f.fractures[0].index == 0);
   REQUIRE(f.fractures[1].index == 1);

@@ -35,7 +35,7 @@ struct MeshCommandLine {
   std::string config, coarse, box, cells, cell_type = "hex", fractures, out, limit, names = "dfnkit", stats, format;
   double tol_dist = -1, tol_angle = -1, min_dihedral = -1;  ///< -1: not given
   int pre_refine = -1;                                      ///< -1: not given
-  bool binary = false, quality = false, renumber = false;
+  bool binary = false, quality = false, renumber = false, allow_empty = false;
 };
 CLI::App* add_mesh_command(CLI::App& app, MeshCommandLine& cli);
 int run_mesh(const MeshCommandLine& cli);

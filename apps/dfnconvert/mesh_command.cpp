@@ -33,7 +33,8 @@ CLI::App* add_mesh_command(CLI::App& app, MeshCommandLine& cli) {
       ->needs(box_opt);
   mesh->add_option("--fractures", cli.fractures, "Fracture list (.json, .csv, .geo); overrides the config's")
       ->check(CLI::ExistingFile);
-  mesh->add_option("--limit", cli.limit, "Limit of every fracture: recovered, extended or truncated (default: the file's)")
+  mesh->add_option("--limit", cli.limit, "Limit of every fracture: recovered, extended or truncated (default: CSV and .geo recovered; "
+                   "JSON a fracture's Limit, else truncated)")
       ->check(CLI::IsMember({"recovered", "extended", "truncated"}));
   mesh->add_option("--tol-dist", cli.tol_dist,
                    "TolDist: snap intersections closer than this to a rib end (default: config, else " +
@@ -55,6 +56,8 @@ CLI::App* add_mesh_command(CLI::App& app, MeshCommandLine& cli) {
       ->capture_default_str();
   mesh->add_flag("--renumber-duplicates", cli.renumber,
                  "Give repeated fracture indices the smallest unused index (with a warning) instead of failing");
+  mesh->add_flag("--allow-empty-fractures", cli.allow_empty,
+                 "Write the mesh even when a fracture ends with no surface (a warning instead of exit 1)");
   mesh->add_flag("--quality", cli.quality, "Quality refinement inside polyhedra (TetGen -q, interior points only)");
   mesh->add_option("-o,--output", cli.out, "Output mesh (.msh, .vtu, .exo; default: CONFIG with .msh)");
   mesh->add_option("--format", cli.format, "Output format: msh22, msh41, vtu or exo (default: from the extension)")
@@ -177,12 +180,14 @@ void write_stats(const std::string& path, const dfn::mesher::TwoScaleStats& stat
 }
 
 void print_summary(const std::string& out_path, const CoarseInput& coarse, const dfn::io::FractureList& fractures,
-                   const dfn::mesher::TwoScaleStats& st) {
+                   const dfn::mesher::TwoScaleStats& st, const std::vector<dfn::mesher::EmptyFracture>& empty) {
   for (const auto& w : fractures.warnings) std::cerr << "dfnconvert: warning: " << w << '\n';
   for (const auto& w : coarse.warnings) std::cerr << "dfnconvert: warning: " << w << '\n';
   for (const auto& w : st.warnings) std::cerr << "dfnconvert: warning: " << w << '\n';
+  for (const auto& e : empty) std::cerr << "dfnconvert: warning: " << e.message << '\n';
   std::cerr << "dfnconvert: " << out_path << ": " << st.tetrahedra << " tetrahedra in " << st.coarse_elements
-            << " coarse elements (" << coarse.name << "), " << fractures.fractures.size() << " fractures, "
+            << " coarse elements (" << coarse.name << "), " << fractures.fractures.size() << " fractures ("
+            << fractures.fractures.size() - empty.size() << " meshed, " << empty.size() << " dropped), "
             << st.fracture_triangles << " fracture triangles, " << st.intersection_edges
             << " intersection edges; gamma min " << st.gamma_min << " mean " << st.gamma_mean << '\n';
 }
@@ -210,6 +215,15 @@ int run_mesh(const MeshCommandLine& cli) {
   const double seconds_read = seconds_since(t_read);
   const dfn::mesher::TwoScaleResult result = dfn::mesher::build_two_scale_mesh(coarse.mesh, fractures, parameters);
   if (tty) std::fprintf(stderr, "\r\033[K");
+  // A fracture the user gave that ended with no surface fails the run, before anything is
+  // written, unless --allow-empty-fractures.
+  const std::vector<dfn::mesher::EmptyFracture> empty = dfn::mesher::empty_fractures(fractures, result.stats);
+  if (!empty.empty() && !cli.allow_empty) {
+    for (const auto& e : empty) std::cerr << "dfnconvert: " << e.message << '\n';
+    std::cerr << "dfnconvert: " << empty.size() << " of " << fractures.fractures.size()
+              << " fractures have no surface; nothing written (--allow-empty-fractures writes the mesh anyway)\n";
+    return kBadInput;
+  }
   const auto t_write = Clock::now();
   {
     Progress p("writing " + out_path);
@@ -217,7 +231,7 @@ int run_mesh(const MeshCommandLine& cli) {
     dfn::io::write_mesh(result.mesh, out_path, wo);
   }
   const double seconds_write = seconds_since(t_write);
-  print_summary(out_path, coarse, fractures, result.stats);
+  print_summary(out_path, coarse, fractures, result.stats, empty);
   if (!cli.stats.empty()) write_stats(cli.stats, result.stats, seconds_read, seconds_write);
   return kOk;
 }

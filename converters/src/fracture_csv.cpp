@@ -70,7 +70,7 @@ FractureSpec fracture_row(const std::vector<double>& values, int index, const st
                          " numbers do not make whole corners (3 coordinates each)");
   FractureSpec f;
   f.index = index;
-  f.limit = options.default_limit;
+  f.limit = options.limit_for(FractureFormat::Csv);
   f.material_id = default_material_id(index);
   f.file = file;
   f.line = line;

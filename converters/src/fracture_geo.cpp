@@ -485,7 +485,7 @@ class Parser : ExpressionParser {
   FractureSpec fracture(const GeoSurface& s, int index, IndexRegistry& registry) const {
     FractureSpec f;
     f.index = index;
-    f.limit = options_.default_limit;
+    f.limit = options_.limit_for(FractureFormat::Geo);
     f.material_id = default_material_id(f.index);
     f.file = file_;
     f.line = s.line;

@@ -520,7 +520,7 @@ void read_config_fractures(DfnConfig& cfg, JsonReader& r, const json& list, cons
     const std::string fp = p + "/" + std::to_string(k);
     FractureSpec f = begin_fracture(r, fj, fp, "Fractures[" + std::to_string(k) + "]", "Index", registry);
     const std::string name = "fracture " + std::to_string(f.index);
-    f.limit = options.default_limit;
+    f.limit = options.limit_for(FractureFormat::Json);
     if (const auto limit = fj.find("Limit"); limit != fj.end()) {
       if (!limit->is_string())
         r.fail(fp + "/Limit", name + ": Limit must be a string (got " + brief(*limit) + ")");
@@ -564,7 +564,7 @@ void read_list_form(DfnConfig& cfg, JsonReader& r, const json& root,
     const json& fj = list[k];
     const std::string fp = "/fractures/" + std::to_string(k);
     FractureSpec f = begin_fracture(r, fj, fp, "fractures[" + std::to_string(k) + "]", "id", registry);
-    f.limit = options.default_limit;
+    f.limit = options.limit_for(FractureFormat::Json);
     f.material_id = default_material_id(f.index);
     const std::vector<int> corner_lines = read_corners(r, fj, fp, "points", f);
     for (const auto& [key, value] : fj.items())

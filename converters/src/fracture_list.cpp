@@ -232,6 +232,14 @@ MappedFile read_whole_file(const std::string& path, const char* what) {
 
 }  // namespace detail
 
+FractureLimit default_limit(FractureFormat format) {
+  return format == FractureFormat::Json ? FractureLimit::Truncated : FractureLimit::Recovered;
+}
+
+FractureLimit FractureReadOptions::limit_for(FractureFormat format) const {
+  return default_limit.value_or(dfn::io::default_limit(format));
+}
+
 std::optional<FractureFormat> fracture_format_from_path(const std::string& path) {
   const std::string ext = lower(std::filesystem::path(path).extension().string());
   if (ext == ".json" || ext == ".jsonc") return FractureFormat::Json;

@@ -35,6 +35,7 @@ FractureStats fracture_stats(const Fracture& f) {
   fs.index = f.index;
   fs.limit = to_string(f.limit);
   static_cast<InsertionCounts&>(fs) = f;  // the insertion's report, as it is
+  fs.warnings = f.warnings;
   return fs;
 }
 
@@ -124,6 +125,54 @@ TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list
   st.warnings = std::move(state.warnings);
   result.mesh = std::move(state.mesh);
   return result;
+}
+
+namespace {
+
+// A warning without its leading "fracture N" (the message names the fracture once).
+std::string without_name(const std::string& warning, int index) {
+  const std::string name = "fracture " + std::to_string(index);
+  if (warning.compare(0, name.size(), name) != 0) return warning;
+  std::size_t k = name.size();
+  while (k < warning.size() && (warning[k] == ':' || warning[k] == ' ')) ++k;
+  return warning.substr(k);
+}
+
+// Why a fracture has no surface: the insertion's warnings, else what its counts show.
+std::string why_empty(const FractureStats& fs) {
+  std::string why;
+  for (const std::string& w : fs.warnings) {
+    if (!why.empty()) why.append("; ");
+    why.append(without_name(w, fs.index));
+  }
+  if (!why.empty()) return why;
+  if (fs.cut_polyhedra == 0)
+    return fs.limit == to_string(FractureLimit::Truncated) ? "truncated: no coarse cell is covered"
+                                                           : "crosses no coarse cell";
+  return "its sub-polygons in " + std::to_string(fs.cut_polyhedra) + " polyhedra left no triangle (" +
+         std::to_string(fs.collapsed_sub_polygons) + " collapsed, " + std::to_string(fs.skipped_sub_polygons) +
+         " skipped)";
+}
+
+}  // namespace
+
+std::vector<EmptyFracture> empty_fractures(const FractureList& fractures, const TwoScaleStats& stats) {
+  std::vector<EmptyFracture> out;
+  for (std::size_t k = 0; k < stats.fractures.size(); ++k) {
+    const FractureStats& fs = stats.fractures[k];
+    if (fs.surface_triangles > 0) continue;
+    std::string where;
+    if (k < fractures.fractures.size() && !fractures.fractures[k].file.empty()) {
+      const FractureSpec& spec = fractures.fractures[k];
+      where = spec.file;
+      if (spec.line > 0) where.append(":").append(std::to_string(spec.line));
+      where.append(", ");
+    }
+    std::string message = "fracture " + std::to_string(fs.index) + " (";
+    message.append(where).append("limit ").append(fs.limit).append(") has no surface: ").append(why_empty(fs));
+    out.push_back({k, fs.index, std::move(message)});
+  }
+  return out;
 }
 
 }  // namespace dfn::mesher

@@ -29,11 +29,18 @@ using dfn::to_string;
 /// The three formats, chosen by file extension.
 enum class FractureFormat { Json, Csv, Geo };
 
+/// The limit a fracture of `format` gets when its file gives none: recovered for CSV and
+/// .geo (the polygon as PorePy and Gmsh users mean it: its edges are recovered in the mesh),
+/// truncated for the thesis' JSON (the original tool's default; a fracture's "Limit" wins).
+FractureLimit default_limit(FractureFormat format);
+
 /// Options of the fracture readers.
 struct FractureReadOptions {
-  /// Limit of fractures whose file gives none (CSV, .geo, JSON without "Limit"). The
-  /// original tool's default is truncated.
-  FractureLimit default_limit = FractureLimit::Truncated;
+  /// Limit of fractures whose file gives none (CSV, .geo, JSON without "Limit"); nullopt:
+  /// the format's default, default_limit(format).
+  std::optional<FractureLimit> default_limit;
+  /// default_limit, else the format's.
+  FractureLimit limit_for(FractureFormat format) const;
   /// .geo: an ECMAScript regular expression searched, case-insensitively, in Physical
   /// Surface names; the surfaces of matching groups are the fractures. When no group
   /// matches, every plane surface not lying on a face of the domain box is one.

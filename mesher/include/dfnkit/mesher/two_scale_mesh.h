@@ -35,6 +35,7 @@ struct FractureStats : InsertionCounts {
   std::string limit;  ///< the limit applied
   double seconds = 0;
   std::size_t surface_triangles = 0, boundary_edges = 0;  ///< of the final surface
+  std::vector<std::string> warnings;  ///< the insertion's warnings about this fracture
 };
 
 /// A pair of fractures and how their contact was decided (exactly, then within TolDist).
@@ -101,6 +102,22 @@ struct TwoScaleResult {
 /// inserted.
 TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& fractures,
                                     const Parameters& parameters = {});
+
+/// A fracture that ended with no surface (FractureStats::surface_triangles == 0).
+struct EmptyFracture {
+  std::size_t position = 0;  ///< in the fracture list
+  int index = 0;             ///< the user's index
+  /// One line: "fracture 3 (case3.csv:5, limit truncated) has no surface: WHY", WHY being the
+  /// mesher's warnings about it, else what its counts show ("crosses no coarse cell",
+  /// "truncated: no coarse cell is covered", ...).
+  std::string message;
+};
+
+/// The fractures of `fractures` whose final surface in `stats` (build_two_scale_mesh's on
+/// that list) has no triangle, in list order. A mesh with any of them lost a fracture the
+/// user gave: `dfnconvert mesh` fails on them unless told --allow-empty-fractures (then they
+/// are warnings). Partial surfaces are not looked for.
+std::vector<EmptyFracture> empty_fractures(const FractureList& fractures, const TwoScaleStats& stats);
 
 /// The stats as JSON text: stats_json (stats_json.h) as `--stats FILE.json` holds it,
 /// without dfnconvert's read and write times.
