@@ -4,7 +4,7 @@
 - no source file over 1,200 lines and no function over 200 lines, outside tests/, fuzz/, bench/;
 - the kernel includes nothing of dfnkit above it; the mesh model only the kernel; the
   converters (I/O) and the mesher never include each other; nothing includes apps/;
-- no tracked file refers to a folder beside the repository (../shared).
+- no tracked file refers to the team folder beside the checkout (a user's clone has none).
 
 Function extents come from Universal Ctags (Debian: universal-ctags). Prints one line per
 problem and exits 1 when there is any.
@@ -16,6 +16,8 @@ import re
 import subprocess
 import sys
 
+# The team's folder beside the checkout, spelled so that this file does not match itself.
+BESIDE = re.compile(r"\.\.[/]shar" + "ed")
 MAX_FILE_LINES = 1200
 MAX_FUNCTION_LINES = 200
 EXEMPT = ("tests/", "fuzz/", "bench/")
@@ -63,18 +65,15 @@ def main():
             if length > MAX_FUNCTION_LINES:
                 path = os.path.relpath(t["path"], repo)
                 problems.append(f"{path}:{t['line']}: function {t['name']} has {length} lines (at most {MAX_FUNCTION_LINES})")
-    me = "scripts/check_structure.py"
     for f in files:
-        if f == me:
-            continue
         try:
             with open(os.path.join(repo, f), encoding="utf-8") as fh:
                 text = fh.read()
         except (UnicodeDecodeError, IsADirectoryError, FileNotFoundError):
             continue
         for n, line in enumerate(text.splitlines(), 1):
-            if "../shared" in line:
-                problems.append(f"{f}:{n}: refers to ../shared (the repository must stand alone)")
+            if BESIDE.search(line):
+                problems.append(f"{f}:{n}: refers to a folder beside the repository (it must stand alone)")
     for p in problems:
         print(p)
     print(f"check_structure: {len(sources)} source files, {len(problems)} problems")
