@@ -82,9 +82,6 @@ constexpr int kTetInner[3][4][4] = {
     {{7, 5, 4, 6}, {7, 5, 6, 9}, {7, 5, 9, 8}, {7, 5, 8, 4}},
 };
 
-constexpr const auto& kHexGmshOfBits = kHexCornerOfBits;
-constexpr const auto& kQuadGmshOfBits = kQuadCornerOfBits;
-
 struct Patterns {
   Pattern point, line, triangle, quad, hex, prism, pyramid;
   std::array<Pattern, 3> tet;  // by octahedron diagonal
@@ -120,14 +117,14 @@ Patterns make_patterns() {
       for (int i = 0; i < 3; ++i) {
         PatternNode& n = q.nodes[std::size_t(q.node_count++)];
         for (int y = (j == 2); y <= (j != 0); ++y)
-          for (int x = (i == 2); x <= (i != 0); ++x) n.corner[std::size_t(n.count++)] = std::int8_t(kQuadGmshOfBits[x + 2 * y]);
+          for (int x = (i == 2); x <= (i != 0); ++x) n.corner[std::size_t(n.count++)] = std::int8_t(kQuadCornerOfBits[std::size_t(x + 2 * y)]);
       }
     for (int b = 0; b < 2; ++b)
       for (int a = 0; a < 2; ++a) {
         Child& c = q.children[std::size_t(q.child_count++)];
         c.type = CellType::Quadrangle;
         for (int v = 0; v < 4; ++v) {
-          const int bits = kQuadGmshOfBits[v];
+          const int bits = kQuadCornerOfBits[std::size_t(v)];
           c.node[std::size_t(v)] = std::int8_t((a + (bits & 1)) + 3 * (b + (bits >> 1)));
         }
       }
@@ -144,7 +141,7 @@ Patterns make_patterns() {
           for (int z = (k == 2); z <= (k != 0); ++z)
             for (int y = (j == 2); y <= (j != 0); ++y)
               for (int x = (i == 2); x <= (i != 0); ++x)
-                n.corner[std::size_t(n.count++)] = std::int8_t(kHexGmshOfBits[x + 2 * y + 4 * z]);
+                n.corner[std::size_t(n.count++)] = std::int8_t(kHexCornerOfBits[std::size_t(x + 2 * y + 4 * z)]);
         }
     for (int c3 = 0; c3 < 2; ++c3)
       for (int b = 0; b < 2; ++b)
@@ -152,7 +149,7 @@ Patterns make_patterns() {
           Child& c = h.children[std::size_t(h.child_count++)];
           c.type = CellType::Hexahedron;
           for (int v = 0; v < 8; ++v) {
-            const int bits = kHexGmshOfBits[v];
+            const int bits = kHexCornerOfBits[std::size_t(v)];
             c.node[std::size_t(v)] =
                 std::int8_t((a + (bits & 1)) + 3 * (b + ((bits >> 1) & 1)) + 9 * (c3 + (bits >> 2)));
           }
