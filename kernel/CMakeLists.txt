@@ -16,6 +16,7 @@ add_library(dfnkit_kernel STATIC
   src/rolodex.cpp
   src/segment_polygon.cpp
   src/segment_triangle.cpp
+  src/triangle_pair.cpp
   src/strings.cpp
 )
 add_library(dfnkit::kernel ALIAS dfnkit_kernel)

@@ -9,6 +9,7 @@ set(_dfnkit_mesher_sources
   src/fracture_insertion.cpp
   src/cut_ribs.cpp
   src/intersection_points.cpp
+  src/snap_backoff.cpp
   src/face_refinement.cpp
   src/sub_polygons.cpp
   src/fracture_surface.cpp

@@ -401,9 +401,11 @@ bool any_left_out(const Fracture& f) {
 
 }  // namespace
 
-TEST_CASE("thesis 3.3.2: a cut that snapping makes unmeshable is meshed again in tetrahedra") {
+TEST_CASE("a cut that snapping makes unmeshable: the snap is declined, no hole, with or without the retry") {
   // Found by a random search: with TolDist 0.1 the sub-polygon of one pyramid does not
-  // project to a simple polygon; left as it is, that piece is a hole in the surface.
+  // project to a simple polygon. It used to be a hole without the retry of thesis 3.3.2 and
+  // meshed in tetrahedra with it; now the attempt is rolled back and the snaps to blame are
+  // declined, so neither leaves a hole and neither needs the retry.
   const std::vector<Point3> tri{{-0.06273821219957387, 0.8625963625187263, -0.41238315366649614},
                                 {-0.5224697998465234, -0.4882184237180241, 0.818276966553163},
                                 {1.1005538895406572, 0.5218268218183955, 1.1840827046332687}};
@@ -424,16 +426,13 @@ TEST_CASE("thesis 3.3.2: a cut that snapping makes unmeshable is meshed again in
     CHECK(surface_distance(sk, f, separates) <= o.tol_dist);
     CHECK(separates);
     area[retry] = surface_area(sk, f);
-    if (retry) {
-      CHECK(f.retried_polyhedra >= 1);
-      CHECK(f.retried_for_angle == 0);
-      CHECK_FALSE(any_left_out(f));
-    } else {
-      CHECK(f.retried_polyhedra == 0);
-      CHECK(any_left_out(f));
-    }
+    CHECK(f.snap_attempts >= 1);
+    CHECK(f.declined_snaps >= 1);
+    CHECK_FALSE(f.snapping_abandoned);
+    CHECK_FALSE(any_left_out(f));
+    CHECK(f.skipped_sub_polygons == 0);
   }
-  CHECK(area[1] > area[0] + 1e-3);  // the hole is filled
+  CHECK(area[1] == Approx(area[0]));
 }
 
 TEST_CASE("thesis 3.3.2: MinDihedral breaks down the polyhedra whose cut is sharp, the surface stays") {
@@ -710,4 +709,101 @@ TEST_CASE("two small fractures in one cell, the second in a piece the first made
   CHECK(surface_area(sk, b) == Approx(0.2 * 0.2 / 2).epsilon(1e-10));
   CHECK(b.cut_polyhedra == 1);
   CHECK(total_volume(sk) == Approx(1.0).epsilon(1e-13));
+}
+
+namespace {
+
+// Everything of the skeleton that insertion can change, in one comparable form.
+struct SkeletonImage {
+  std::vector<Point3> nodes;
+  std::vector<std::array<Index, 6>> ribs;    // nodes, father, first child, split node, rolodex size
+  std::vector<std::array<Index, 12>> faces;  // nodes, ribs, father, first child, polyhedra, children
+  std::vector<std::array<Index, 4>> polyhedra;  // coarse, father, alive, shell size
+  bool operator==(const SkeletonImage&) const = default;
+};
+
+SkeletonImage image(const SkeletonMesh& sk) {
+  SkeletonImage im;
+  im.nodes = sk.nodes();
+  for (Index r = 0; r < Index(sk.rib_count()); ++r) {
+    const Rib& rb = sk.rib(r);
+    im.ribs.push_back({rb.nodes[0], rb.nodes[1], rb.father, rb.first_child, rb.split_node, sk.rolodex_size(r)});
+  }
+  for (Index f = 0; f < Index(sk.face_count()); ++f) {
+    const Face& fc = sk.face(f);
+    im.faces.push_back({fc.nodes[0], fc.nodes[1], fc.nodes[2], fc.nodes[3], fc.ribs[0], fc.ribs[1], fc.ribs[2], fc.ribs[3],
+                        fc.father, fc.first_child, fc.polyhedra[0], fc.polyhedra[1]});
+  }
+  for (Index p = 0; p < Index(sk.polyhedron_count()); ++p) {
+    const Polyhedron& ph = sk.polyhedron(p);
+    im.polyhedra.push_back({ph.coarse, ph.father, ph.alive, Index(sk.shell(p).size())});
+  }
+  return im;
+}
+
+}  // namespace
+
+// Splits youngest rib r at its midpoint and refines every face around it (the new node on
+// its edge, no chord): the changes one intersection point makes.
+void split_at_midpoint(SkeletonMesh& sk, Index r) {
+  const Point3 a = sk.node(sk.rib(r).nodes[0]), b = sk.node(sk.rib(r).nodes[1]);
+  std::vector<Index> faces;
+  const Card first = sk.rib(r).first_card;
+  Card c = first;
+  do {
+    faces.push_back(face_of_card(c));
+    c = sk.next_card(c);
+  } while (c != first);
+  const Index n = sk.add_node({(a.x + b.x) / 2, (a.y + b.y) / 2, (a.z + b.z) / 2});
+  sk.split_rib(r, n);
+  for (Index g : faces) {
+    const Face fc = sk.face(g);
+    std::vector<Index> loop;
+    std::vector<std::uint8_t> on_edge;
+    for (int k = 0; k < fc.corner_count(); ++k) {
+      loop.push_back(fc.nodes[k]);
+      on_edge.push_back(0);
+      if (fc.ribs[k] == r) {
+        loop.push_back(n);
+        on_edge.push_back(1);
+      }
+    }
+    const auto children = split_face(sk, loop, on_edge, -1, -1);
+    sk.refine_face(g, children);
+  }
+}
+
+TEST_CASE("a rolled back transaction leaves the skeleton as it was; the same changes then give the same") {
+  for (auto type : {io::CellType::Hexahedron, io::CellType::Prism}) {
+    INFO(int(type));
+    SkeletonMesh sk = box_skeleton(type, 3, 2, 2);
+    InsertionOptions o;
+    o.tol_dist = 0.02;
+    Fracture first = square_at_z(0, 0.37, -0.1, 1.1, FractureLimit::Extended);
+    insert_fracture(sk, first, o);
+    const SkeletonImage before = image(sk);
+    SkeletonMesh twin = sk;
+    // Ribs of the coarse mesh inside the box (several faces around each), then the surface's.
+    const std::vector<Index> ribs{Index(sk.coarse_rib_count() / 2), Index(sk.coarse_rib_count() / 3),
+                                  Index(sk.rib_count() - 1)};
+    auto change = [&](SkeletonMesh& m) {
+      for (Index r : ribs) {
+        Index y = r;
+        while (!m.rib(y).is_youngest()) y = m.rib(y).first_child;
+        split_at_midpoint(m, y);
+      }
+      m.sort_all_rolodexes();
+    };
+    sk.begin_transaction();
+    change(sk);
+    REQUIRE(sk.node_count() == before.nodes.size() + ribs.size());
+    sk.rollback();
+    CHECK_FALSE(sk.in_transaction());
+    require_valid(sk);
+    CHECK(image(sk) == before);
+    change(sk);
+    change(twin);
+    require_valid(sk);
+    CHECK(image(sk) == image(twin));
+  }
 }

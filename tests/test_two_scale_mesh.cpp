@@ -270,6 +270,51 @@ TEST_CASE("Berre case 4: the 106 contacts of the field network, T-terminations w
   CHECK(b.with_path == 106);
 }
 
+// The thesis' own tolerances on the Berre cases, in grids the other tests do not use. These
+// runs were refused (case 3 4x9x4: TetGen on a folded shell; case 4 10^3 and 20^3: a fold
+// and a shell TetGen could not mesh) before snapping backed off where exact checks fail.
+namespace {
+void thesis_tolerances(const std::string& csv, Point3 lo, Point3 hi, std::array<int, 3> cells, io::CellType type,
+                       double tol_dist, double tol_angle) {
+  INFO(csv << " " << cells[0] << "x" << cells[1] << "x" << cells[2] << " cell type " << int(type));
+  const io::Mesh coarse = box(type, cells[0], cells[1], cells[2], lo, hi);
+  const io::FractureList list = io::read_fractures(std::string(DFNKIT_TEST_DATA) + "/berre2021/csv/" + csv);
+  TwoScaleOptions options;
+  options.tol_dist = tol_dist;
+  options.tol_angle = tol_angle;
+  const auto r = build_two_scale_mesh(coarse, list, options);
+  io::TwoScaleCheckOptions o;
+  o.coarse = &coarse;
+  o.fractures = &list;
+  // Nodes are rounded once, and an end within 1e-12 of a rib's length is the point (the
+  // rounding floor, docs/mesher.md): at TolDist 0 the bound is that floor times the domain.
+  const double diameter = kernel::distance_inexact(lo, hi);
+  o.tol_dist = std::max(tol_dist, 1e-12 * diameter);
+  o.tol_angle = tol_angle;
+  const auto report = io::check_two_scale_mesh(r.mesh, o);
+  INFO(io::format_report(report));
+  CHECK(report.ok());
+  CHECK(empty_fractures(list, r.stats).empty());
+  std::size_t skipped = 0;
+  for (const auto& f : r.stats.fractures) skipped += f.skipped_sub_polygons;
+  CHECK(skipped == 0);
+}
+}  // namespace
+
+TEST_CASE("Berre cases at the thesis' tolerances: no refusal, no empty fracture, no hole") {
+  thesis_tolerances("case3.csv", {0, 0, 0}, {1, 2.25, 1}, {4, 9, 4}, io::CellType::Hexahedron, 0.0022, 0.012);
+  thesis_tolerances("case3.csv", {0, 0, 0}, {1, 2.25, 1}, {5, 7, 3}, io::CellType::Tetrahedron, 0.0022, 0.012);
+  thesis_tolerances("case2.csv", {0, 0, 0}, {1, 1, 1}, {3, 4, 5}, io::CellType::Prism, 0.1, 0.1);
+  thesis_tolerances("case4.csv", {-500, 100, -100}, {350, 1500, 500}, {10, 10, 10}, io::CellType::Hexahedron, 5,
+                    0.2618);
+}
+
+TEST_CASE("TolDist 0 and TolAngle 0: the 52 fractures of Berre case 4 insert exactly and the mesh is valid") {
+  // Refused before the rounding floor (points within rounding of a node, and two ribs from
+  // one node whose crossing points rounded to one place: a duplicate node).
+  thesis_tolerances("case4.csv", {-500, 100, -100}, {350, 1500, 500}, {10, 10, 10}, io::CellType::Hexahedron, 0, 0);
+}
+
 TEST_CASE("fractures that cross no rib: inside a cell, across a face, in a face's plane, truncated left out") {
   for (auto type : {io::CellType::Hexahedron, io::CellType::Prism}) {
     INFO(int(type));

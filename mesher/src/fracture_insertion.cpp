@@ -31,8 +31,9 @@ double min_angle(const Point3& a, const Point3& b, const Point3& c) {
 namespace {
 
 // Snapping can still fold the surface onto itself: three faces on one rib (a fin). Refuse
-// rather than write a surface that is not a manifold.
-void refuse_folds(const SkeletonMesh& m, const Fracture& f) {
+// the attempt (its snaps are declined) or, without snapping, the fracture, rather than
+// write a surface that is not a manifold.
+void refuse_folds(const SkeletonMesh& m, const Fracture& f, detail::SnapBackoff& backoff) {
   std::vector<Index> used;
   for (Index g : f.surface) {
     const Face& fc = m.face(g);
@@ -41,24 +42,27 @@ void refuse_folds(const SkeletonMesh& m, const Fracture& f) {
   std::sort(used.begin(), used.end());
   for (std::size_t i = 0; i + 2 < used.size(); ++i)
     if (used[i] == used[i + 2]) {
+      if (!backoff.final()) {
+        backoff.blame({});
+        throw detail::AttemptRefused{};
+      }
       const Rib& rb = m.rib(used[i]);
       std::ostringstream where;
       where.precision(17);
       where << "(" << m.node(rb.nodes[0]).x << ", " << m.node(rb.nodes[0]).y << ", " << m.node(rb.nodes[0]).z
             << ") - (" << m.node(rb.nodes[1]).x << ", " << m.node(rb.nodes[1]).y << ", " << m.node(rb.nodes[1]).z
             << ")";
-      detail::fracture_error(f, "after snapping, its surface folds onto itself (three faces on the edge " +
-                                    where.str() + "); lower TolDist or TolAngle");
+      detail::fracture_error(f, "its surface folds onto itself (three faces on the edge " + where.str() + ")");
     }
 }
 
-}  // namespace
-
-void insert_fracture(SkeletonMesh& m, Fracture& f, const InsertionOptions& options) {
+// One attempt at the fracture, snapping as `backoff` allows.
+void insert_once(SkeletonMesh& m, Fracture& f, const InsertionOptions& options, detail::SnapBackoff& backoff) {
   using namespace detail;
   // Thesis 3.2.2-3.2.4 and 3.4: the side of every node, the ribs cut (after splitting the
   // quadrilaterals whose corners alternate sides), the polyhedra the surface goes through.
   Scratch s;
+  s.backoff = &backoff;
   classify_nodes(m, f, s);
   split_alternating_quads(m, [&](Index n) { return above(s, n); });
   std::vector<Index> in_bounds;
@@ -73,6 +77,8 @@ void insert_fracture(SkeletonMesh& m, Fracture& f, const InsertionOptions& optio
   // split; those whose cut fails are broken down to tetrahedra and meshed again (3.3.2).
   Retry retry;
   mesh_cut(m, f, s, cut, options, {}, options.min_dihedral >= 0 ? &retry : nullptr);
+  // A refused attempt is rolled back: the retry would be wasted.
+  if (backoff.failed()) return;
   if (!retry.polyhedra.empty()) retry_in_tetrahedra(m, f, retry, options);
   // Limits, second part (thesis 3.4).
   if (f.limit == FractureLimit::Recovered) recover_boundaries(m, f, s, options);
@@ -80,7 +86,48 @@ void insert_fracture(SkeletonMesh& m, Fracture& f, const InsertionOptions& optio
   // youngest here).
   std::sort(f.surface.begin(), f.surface.end());
   f.surface.erase(std::unique(f.surface.begin(), f.surface.end()), f.surface.end());
-  refuse_folds(m, f);
+  refuse_folds(m, f, backoff);
+}
+
+// Attempts in a transaction before the final one: each declines a snap target or breaks a
+// polyhedron down that the previous one did not (SnapBackoff::next_attempt), and this bounds
+// the work per fracture to that many insertions plus one.
+constexpr int kMaxAttempts = 12;
+
+}  // namespace
+
+void insert_fracture(SkeletonMesh& m, Fracture& f, const InsertionOptions& options) {
+  detail::SnapBackoff backoff;
+  InsertionOptions exact = options;
+  exact.tol_dist = 0;
+  exact.tol_angle = 0;
+  const bool snapping = options.tol_dist > 0 || options.tol_angle > 0;
+  if (!snapping) backoff.next_attempt(false);  // no snaps to decline: exact from the start
+  const Fracture start = f;
+  for (int attempt = 1;; ++attempt) {
+    const InsertionOptions& o = backoff.exact() ? exact : options;
+    if (backoff.final()) {
+      insert_once(m, f, o, backoff);
+      break;
+    }
+    m.begin_transaction();
+    try {
+      insert_once(m, f, o, backoff);
+    } catch (const detail::AttemptRefused&) {
+    } catch (const kernel::Error&) {
+      backoff.blame({});  // e.g. two faces overlapping around a rib: snapping is suspect
+    }
+    if (!backoff.failed()) {
+      m.commit();
+      break;
+    }
+    m.rollback();
+    f = start;
+    f.snap_attempts = std::size_t(attempt);
+    backoff.next_attempt(attempt >= kMaxAttempts);
+  }
+  f.declined_snaps = backoff.declined_count();
+  f.snapping_abandoned = snapping && backoff.exact();
 }
 
 }  // namespace dfn::mesher

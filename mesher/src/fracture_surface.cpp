@@ -105,25 +105,65 @@ std::vector<Index> add_to_surface(SkeletonMesh& m, Fracture& f, const Polyhedron
   return new_faces;
 }
 
+// Is every rib of polyhedron p's youngest shell used by exactly two of its faces? Snapping can
+// pinch a polyhedron so that its shell meets itself along a rib, which no volume mesher
+// accepts as the boundary of one solid.
+bool is_manifold_shell(const SkeletonMesh& m, Index p) {
+  std::vector<OrientedFace> shell;
+  m.youngest_shell(p, shell);
+  std::vector<Index> ribs;
+  for (OrientedFace o : shell) {
+    const Face& fc = m.face(face_of(o));
+    for (int k = 0; k < fc.corner_count(); ++k) ribs.push_back(fc.ribs[k]);
+  }
+  std::sort(ribs.begin(), ribs.end());
+  for (std::size_t i = 0; i < ribs.size();) {
+    std::size_t j = i;
+    while (j < ribs.size() && ribs[j] == ribs[i]) ++j;
+    if (j - i != 2) return false;
+    i = j;
+  }
+  return true;
+}
+
 // The polyhedra on both sides of the new surface (Algorithm 3.1.1), replacing the one cut.
-// Each new face must then separate two polyhedra: when snapping left a cut that does not (a
-// piece bounded partly by collapsed loops), refuse rather than write an invalid mesh.
-void split_polyhedron(SkeletonMesh& m, Fracture& f, Index coarse, const std::vector<Index>& new_faces) {
+// Each new face must then separate two polyhedra. When snapping left a cut that does not (a
+// piece bounded partly by collapsed loops) or that overlaps an existing face, the attempt is
+// refused and its snaps declined (snap_backoff.cpp); without snaps to blame, the run is.
+void split_polyhedron(SkeletonMesh& m, Fracture& f, Scratch& s, Index P, const std::vector<CutFace>& cfs,
+                      const std::vector<Index>& new_faces) {
+  const Index coarse = m.polyhedron(P).coarse;
+  auto refuse = [&](const std::string& why) {
+    if (blame_snaps(m, s, cfs)) throw AttemptRefused{};
+    // Without snaps to blame, the attempt is tried again with P broken down to tetrahedra.
+    if (s.backoff && !s.backoff->final()) {
+      s.backoff->blame_polyhedron(P);
+      throw AttemptRefused{};
+    }
+    fracture_error(f, why);
+  };
+  std::vector<Index> made;
   for (Index nf : new_faces)
     for (int side = 0; side < 2; ++side) {
       // Sides already claimed by a polyhedron assembled from another new face are skipped.
       if (m.polyhedron_of(oriented(nf, side)) != kNone) continue;
       try {
-        m.assemble_polyhedron(oriented(nf, side), coarse, f.index);
+        made.push_back(m.assemble_polyhedron(oriented(nf, side), coarse, f.index));
       } catch (const kernel::AssertionError& e) {
-        fracture_error(f, std::string("its surface overlaps an existing face after snapping (") + e.what() +
-                              "); lower TolDist");
+        refuse(std::string("its surface overlaps an existing face after snapping (") + e.what() + "); lower TolDist");
       }
     }
   for (Index nf : new_faces)
     if (m.face(nf).polyhedra[0] == m.face(nf).polyhedra[1])
-      fracture_error(f, "after snapping, its surface does not separate a polyhedron in coarse element " +
-                            std::to_string(coarse) + "; lower TolDist or TolAngle");
+      refuse("after snapping, its surface does not separate a polyhedron in coarse element " + std::to_string(coarse) +
+             "; lower TolDist or TolAngle");
+  // A pinch is refused only while another attempt can avoid it; the last one keeps it (the
+  // volume stage meshes such a shell when it can, or names the fracture).
+  const bool can_retry = s.backoff && !s.backoff->final();
+  for (Index p : made)
+    if (can_retry && !is_manifold_shell(m, p))
+      refuse("after snapping, a polyhedron in coarse element " + std::to_string(coarse) +
+             " touches itself along an edge; lower TolDist or TolAngle");
 }
 
 // A part of the cut alone would not separate its polyhedron: all of it is left out (a hole).
@@ -152,8 +192,13 @@ void mesh_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>
   for (std::size_t i = 0; i < cut.size(); ++i) {
     const Index P = cut[i];
     const Index coarse = m.polyhedron(P).coarse;
-    const PolyhedronCut pc = cut_sub_polygons(m, f, s, P, cut_faces[i], first_new_node, options);
+    PolyhedronCut pc = cut_sub_polygons(m, f, s, P, cut_faces[i], first_new_node, options);
+    // An earlier attempt could not split P as it is (snap_backoff.cpp).
+    if (pc.failure.empty() && s.backoff && s.backoff->breaks_down(P)) pc.failure = "could not be split as it is";
     const bool sharp = pc.failure.empty() && pc.smallest_dihedral < options.min_dihedral;
+    // A cut that fails because of its snaps is tried again without them (the attempt goes
+    // on, so that one rollback declines every snap to blame).
+    if (!pc.failure.empty() && blame_snaps(m, s, cut_faces[i])) continue;
     // Thesis 3.3.2: revert (nothing of P's cut is added yet), break P down to tetrahedra
     // and retry there, when it can be.
     if (retry && (sharp || !pc.failure.empty()) &&
@@ -163,7 +208,7 @@ void mesh_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>
       leave_out(f, coarse, pc);
       continue;
     }
-    split_polyhedron(m, f, coarse, add_to_surface(m, f, pc));
+    split_polyhedron(m, f, s, P, cut_faces[i], add_to_surface(m, f, pc));
   }
 }
 

@@ -39,12 +39,57 @@ using Triangles = std::vector<std::array<Index, 3>>;
 /// Smallest angle of triangle (a, b, c), in radians; for choosing among valid options only.
 double min_angle(const Point3& a, const Point3& b, const Point3& c);
 
+/// Relative to a rib's length: an intersection point nearer than this to an end is that end,
+/// at any tolerance, TolDist 0 included (intersection_points.cpp). About 4500 times the
+/// rounding of a coordinate, it keeps every new node distinguishable from its neighbours in
+/// double arithmetic; the surface moves by at most this times the rib's length.
+inline constexpr double kRoundingFloor = 1e-12;
+
+/// Local back-off of snapping (thesis 3.2.6 with exact checks): the snap targets one
+/// fracture's insertion may not use, and the targets whose snaps made a cut fail an exact
+/// check in the current attempt. A target is a node, named by its coordinates, which a
+/// rollback of the attempt keeps (its index may not survive when earlier snaps change).
+/// insert_fracture (fracture_insertion.cpp) runs the attempts.
+class SnapBackoff {
+ public:
+  /// May an intersection point snap to a node at `p`?
+  bool allows(const Point3& p) const;
+  /// No snapping at all: the attempts after those with snapping.
+  bool exact() const { return exact_; }
+  /// The last attempt, outside a transaction: a failure then takes its old course (retry in
+  /// tetrahedra, left out, or an error naming the fracture).
+  bool final() const { return final_; }
+  /// A cut failed an exact check because of snaps to the nodes at `targets`; an empty list
+  /// means it failed with no snap to blame (the next attempt is exact, or final).
+  void blame(const std::vector<Point3>& targets);
+  /// Without snapping, polyhedron p (one that existed before this fracture) could not be
+  /// split: the next attempt breaks it down to tetrahedra first (thesis 3.3.2).
+  void blame_polyhedron(Index p);
+  bool breaks_down(Index p) const;
+  /// Did the current attempt fail an exact check?
+  bool failed() const { return failed_; }
+  /// Turns the blame of the attempt into the next attempt's policy: the blamed targets
+  /// declined; or, when none is new, no snapping; or, without snapping or when `last`, the
+  /// final attempt. Each attempt before the final one declines a target or breaks a
+  /// polyhedron down that the previous did not, which bounds their number.
+  void next_attempt(bool last);
+  std::size_t declined_count() const { return declined_.size(); }
+
+ private:
+  std::vector<Point3> declined_;  // sorted lexicographically
+  std::vector<Point3> blamed_;
+  std::vector<Index> broken_down_, blamed_polyhedra_;  // broken_down_ sorted
+  bool failed_ = false, blame_all_ = false, exact_ = false, final_ = false;
+};
+
 /// Per-insertion scratch, sized to the mesh once per fracture.
 struct Scratch {
+  SnapBackoff* backoff = nullptr;       // null in the retry, which does not snap
   std::vector<Side> side;               // exact side of every node
   std::vector<std::uint8_t> rib_state;  // 0: not straddling, 1: straddling, 2: crosses the polygon
   std::vector<Index> rib_point;         // intersection node of a rib to split or snap, else kNone
   std::vector<std::uint8_t> rib_new;    // 1 when rib_point is a new node (the rib is split)
+  std::vector<std::uint8_t> rib_snapped;  // 1 when rib_point is an end it snapped to (TolDist or TolAngle)
   std::vector<std::uint8_t> polyhedron_mark;
   std::vector<std::uint8_t> face_in_cut_shell;
   // Intersection points not snapped yet: rib_point holds `candidate_base + k` for candidate
@@ -153,6 +198,18 @@ PolyhedronCut cut_sub_polygons(SkeletonMesh& m, Fracture& f, const Scratch& s, I
                                const InsertionOptions& options);
 /// The corner opposite edge (a, b) in the triangle of `tris` that has that edge, or kNone.
 Index apex_at_edge(const Triangles& tris, Index a, Index b);
+
+// --- snap_backoff.cpp: snapping backed off where exact checks refuse it.
+
+/// The nodes that the snapped ribs among cut faces `cfs` snapped to.
+std::vector<Point3> snap_targets(const SkeletonMesh& m, const Scratch& s, const std::vector<CutFace>& cfs);
+/// When the attempt snaps with a back-off and the ribs of `cfs` snapped: blames their
+/// targets (the attempt will be rolled back and tried without them) and returns true.
+bool blame_snaps(const SkeletonMesh& m, Scratch& s, const std::vector<CutFace>& cfs);
+
+/// Thrown inside an attempt that exact checks refused after it changed the mesh: the
+/// attempt is rolled back (insert_fracture) and tried with the blamed snaps declined.
+struct AttemptRefused {};
 
 // --- retry_in_tetrahedra.cpp: thesis 3.3.2.
 

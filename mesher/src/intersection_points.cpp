@@ -2,6 +2,10 @@
 // (decided exactly) or TolAngle (a quality measure), before they become nodes.
 #include <cmath>
 
+#include <algorithm>
+#include <tuple>
+
+#include "dfnkit/kernel/check.h"
 #include "dfnkit/kernel/rib_plane.h"
 #include "insertion_steps.h"
 
@@ -52,8 +56,10 @@ bool snap_candidate(const SkeletonMesh& m, Fracture& f, Scratch& s, const PointA
   const double moved = kernel::distance_inexact(at(id), m.node(near_end));
   const double length = kernel::distance_inexact(m.node(m.rib(r).nodes[0]), m.node(m.rib(r).nodes[1]));
   if (moved > std::tan(tol_angle) * length) return false;
+  if (s.backoff && !s.backoff->allows(m.node(near_end))) return false;
   s.rib_point[r] = near_end;
   s.rib_new[r] = 0;
+  s.rib_snapped[r] = 1;
   ++f.angle_snaps;
   return true;
 }
@@ -75,6 +81,32 @@ bool snap_in_face(const SkeletonMesh& m, Fracture& f, Scratch& s, Index g, doubl
   return false;
 }
 
+// Two ribs whose crossing points round to one double triple (ribs from one node, both cut
+// within rounding of it) would make two nodes at one place, and a chord of length zero
+// between them. Each such point becomes the nearer end of its rib instead: the exact points
+// are closer to it than one rounding step can tell apart. Sorting makes it n log n.
+void merge_coincident_candidates(const SkeletonMesh& m, Scratch& s) {
+  const std::size_t n = s.candidate_point.size();
+  std::vector<std::uint32_t> order(n);
+  for (std::uint32_t k = 0; k < n; ++k) order[k] = k;
+  auto key = [&](std::uint32_t k) {
+    const Point3& p = s.candidate_point[k];
+    return std::tie(p.x, p.y, p.z);
+  };
+  std::sort(order.begin(), order.end(), [&](std::uint32_t i, std::uint32_t j) { return key(i) < key(j); });
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i + 1;
+    while (j < n && s.candidate_point[order[j]] == s.candidate_point[order[i]]) ++j;
+    if (j - i > 1)
+      for (std::size_t k = i; k < j; ++k) {
+        const Index r = s.candidate_rib[order[k]];
+        s.rib_point[r] = m.rib(r).nodes[s.candidate_near_source[order[k]] ? 0 : 1];
+        s.rib_new[r] = 0;
+      }
+    i = j;
+  }
+}
+
 }  // namespace
 
 // Thesis 3.2.6, TolDist: what an intersection point becomes, on rib r: the nearer end when
@@ -85,6 +117,7 @@ void decide_intersection_points(SkeletonMesh& m, const kernel::PlaneClassifier& 
                                 const std::vector<std::uint8_t>* on_surface) {
   s.rib_point.assign(m.rib_count(), kNone);
   s.rib_new.assign(m.rib_count(), 0);
+  s.rib_snapped.assign(m.rib_count(), 0);
   s.candidate_base = Index(m.node_count());
   s.candidate_point.clear();
   s.candidate_rib.clear();
@@ -97,15 +130,27 @@ void decide_intersection_points(SkeletonMesh& m, const kernel::PlaneClassifier& 
       continue;
     }
     const Point3 A = m.node(a), B = m.node(b);
-    const auto snap = kernel::snap_rib_to_plane(plane, A, B, tol);
+    // Within kRoundingFloor of the rib's length an end is the point whatever the user's
+    // tolerance: a point that close cannot be told apart from the end by the double
+    // arithmetic of the volume mesher and of readers. It is not a snap (never declined).
+    const double floor = kRoundingFloor * kernel::distance_inexact(A, B);
+    const auto forced = kernel::query_rib_snap(plane, A, B, floor);
+    const auto snap = kernel::snap_rib_to_plane(plane, A, B, std::max(tol, floor));
     const auto& q = snap.query;
+    // An end on the plane (or within the floor) is the point itself; one within TolDist is a
+    // snap, which the back-off may decline.
+    auto allowed = [&](const Point3& p) { return !s.backoff || s.backoff->allows(p); };
+    const bool a_forced = forced.source_distance_vs_tol != kernel::Comparison::Larger;
+    const bool b_forced = forced.target_distance_vs_tol != kernel::Comparison::Larger;
+    const bool a_close = a_forced || (q.source_distance_vs_tol != kernel::Comparison::Larger && allowed(A));
+    const bool b_close = b_forced || (q.target_distance_vs_tol != kernel::Comparison::Larger && allowed(B));
     Index node = kNone;
-    const bool a_close = q.source_distance_vs_tol != kernel::Comparison::Larger;
-    const bool b_close = q.target_distance_vs_tol != kernel::Comparison::Larger;
     if (a_close && (q.nearer != kernel::NearerEnd::Target || !b_close)) node = a;
     else if (b_close) node = b;
-    if (node == kNone) {
-      const Point3 x = snap.point;
+    if (node != kNone) {
+      s.rib_snapped[r] = !(node == a ? a_forced : b_forced);
+    } else {
+      const Point3 x = snap.has_point ? snap.point : kernel::construct_rib_plane_intersection(plane, A, B);
       if (x == A) node = a;
       else if (x == B) node = b;
       else {
@@ -118,6 +163,7 @@ void decide_intersection_points(SkeletonMesh& m, const kernel::PlaneClassifier& 
     }
     s.rib_point[r] = node;
   }
+  merge_coincident_candidates(m, s);
 }
 
 // Thesis 3.2.6, TolAngle: while a child of an intersected face would have an interior angle
@@ -131,14 +177,18 @@ void impose_tol_angle(const SkeletonMesh& m, Fracture& f, Scratch& s, const std:
   if (tol_angle <= 0 || s.candidate_point.empty()) return;
   std::vector<Index> loop;
   std::vector<std::uint8_t> on_edge;
-  for (bool changed = true; changed;) {
-    changed = false;
+  // Bound: each round but the last snaps one candidate, and a snapped one never returns.
+  const std::size_t rounds = s.candidate_point.size() + 1;
+  for (std::size_t round = 0; round < rounds; ++round) {
+    bool changed = false;
     for (Index g : faces)
       if (snap_in_face(m, f, s, g, tol_angle, loop, on_edge)) {
         changed = true;
         break;
       }
+    if (!changed) return;
   }
+  DFN_ASSERT(false, "TolAngle snaps at most every candidate once");
 }
 
 // The candidates still standing become nodes and split their ribs.

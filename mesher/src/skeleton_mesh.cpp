@@ -408,33 +408,33 @@ int SkeletonMesh::rolodex_size(Index r) const {
 }
 
 void SkeletonMesh::link_card(Card c) {
-  Rib& rb = ribs_[rib_of_card(c)];
+  Rib& rb = rib_to_change(rib_of_card(c));
   if (rb.first_card == kNone) {
     rb.first_card = c;
-    card_next_[c] = c;
+    card_to_change(c) = c;
   } else {
-    card_next_[c] = card_next_[rb.first_card];
-    card_next_[rb.first_card] = c;
+    card_to_change(c) = card_next_[rb.first_card];
+    card_to_change(rb.first_card) = c;
   }
   rb.rolodex_sorted = false;
 }
 
 void SkeletonMesh::unlink_card(Card c) {
-  Rib& rb = ribs_[rib_of_card(c)];
+  Rib& rb = rib_to_change(rib_of_card(c));
   DFN_ASSERT(card_next_[c] != kNone, "unlinking a card that is not in a rolodex");
   if (card_next_[c] == c) {
     rb.first_card = kNone;
   } else {
     const Card p = previous_card(c);
-    card_next_[p] = card_next_[c];
+    card_to_change(p) = card_next_[c];
     if (rb.first_card == c) rb.first_card = p;
   }
-  card_next_[c] = kNone;
+  card_to_change(c) = kNone;
   rb.rolodex_sorted = false;
 }
 
 void SkeletonMesh::sort_rolodex(Index r) {
-  Rib& rb = ribs_[r];
+  Rib& rb = rib_to_change(r);
   if (rb.first_card == kNone) {
     rb.rolodex_sorted = true;
     return;
@@ -459,7 +459,7 @@ void SkeletonMesh::sort_rolodex(Index r) {
       throw kernel::AssertionError(m.str());
     }
   }
-  for (std::size_t i = 0; i < idx.size(); ++i) card_next_[cards[idx[i]]] = cards[idx[(i + 1) % idx.size()]];
+  for (std::size_t i = 0; i < idx.size(); ++i) card_to_change(cards[idx[i]]) = cards[idx[(i + 1) % idx.size()]];
   rb.first_card = cards[idx[0]];
   rb.rolodex_sorted = true;
 }
@@ -491,8 +491,9 @@ Index SkeletonMesh::split_rib(Index r, Index n) {
   DFN_PRECONDITION(n != a && n != b, "the split node is not an end of the rib");
   const Index first = new_rib(a, n, r);
   new_rib(n, b, r);
-  ribs_[r].first_child = first;
-  ribs_[r].split_node = n;
+  Rib& split = rib_to_change(r);
+  split.first_child = first;
+  split.split_node = n;
   return first;
 }
 
@@ -548,8 +549,9 @@ Index SkeletonMesh::refine_face(Index f, std::span<const FaceChild> children) {
   for ([[maybe_unused]] const Interior& in : interior)
     DFN_ASSERT(in.uses == 2, "an interior edge of a refined face is shared by two children");
   for (int k = 0; k < faces_[f].corner_count(); ++k) unlink_card(card_of(f, k));
-  faces_[f].first_child = first;
-  faces_[f].child_count = std::uint8_t(children.size());
+  Face& father = face_to_change(f);
+  father.first_child = first;
+  father.child_count = std::uint8_t(children.size());
   card_next_.resize(4 * faces_.size(), kNone);
   for (Index c = first; c < Index(faces_.size()); ++c)
     for (int k = 0; k < faces_[c].corner_count(); ++k) link_card(card_of(c, k));
@@ -592,10 +594,10 @@ Index SkeletonMesh::assemble_polyhedron(OrientedFace start, Index coarse, int fr
   ph.fracture = fracture;
   ph.shell_begin = Index(shells_.size());
   auto claim = [&](OrientedFace o) {
-    Index& owner = faces_[face_of(o)].polyhedra[side_of(o)];
+    Index& owner = face_to_change(face_of(o)).polyhedra[side_of(o)];
     if (owner == kExterior) throw kernel::AssertionError("polyhedron assembly reached the domain's exterior");
     if (owner >= 0 && owner != id) {
-      polyhedra_[owner].alive = false;
+      polyhedron_to_change(owner).alive = false;
       if (ph.father == kNone) ph.father = owner;
     }
     owner = id;
@@ -634,6 +636,64 @@ Index SkeletonMesh::assemble_polyhedron(OrientedFace start, Index coarse, int fr
   ph.shell_end = Index(shells_.size());
   polyhedra_[id] = ph;
   return id;
+}
+
+Rib& SkeletonMesh::rib_to_change(Index r) {
+  if (journal_.active && std::size_t(r) < journal_.ribs) journal_.ribs_before.emplace_back(r, ribs_[r]);
+  return ribs_[r];
+}
+
+Face& SkeletonMesh::face_to_change(Index f) {
+  if (journal_.active && std::size_t(f) < journal_.faces) journal_.faces_before.emplace_back(f, faces_[f]);
+  return faces_[f];
+}
+
+Card& SkeletonMesh::card_to_change(Card c) {
+  if (journal_.active && std::size_t(c) < journal_.cards) journal_.cards_before.emplace_back(c, card_next_[c]);
+  return card_next_[c];
+}
+
+Polyhedron& SkeletonMesh::polyhedron_to_change(Index p) {
+  if (journal_.active && std::size_t(p) < journal_.polyhedra)
+    journal_.polyhedra_before.emplace_back(p, polyhedra_[p]);
+  return polyhedra_[p];
+}
+
+void SkeletonMesh::begin_transaction() {
+  DFN_PRECONDITION(!journal_.active, "one transaction at a time");
+  journal_.active = true;
+  journal_.nodes = nodes_.size();
+  journal_.ribs = ribs_.size();
+  journal_.faces = faces_.size();
+  journal_.cards = card_next_.size();
+  journal_.polyhedra = polyhedra_.size();
+  journal_.shells = shells_.size();
+}
+
+void SkeletonMesh::rollback() {
+  DFN_PRECONDITION(journal_.active, "rollback inside a transaction");
+  // Newest first: an entry changed twice gets its value from before the first change.
+  Journal& j = journal_;
+  for (auto it = j.ribs_before.rbegin(); it != j.ribs_before.rend(); ++it) ribs_[it->first] = it->second;
+  for (auto it = j.faces_before.rbegin(); it != j.faces_before.rend(); ++it) faces_[it->first] = it->second;
+  for (auto it = j.cards_before.rbegin(); it != j.cards_before.rend(); ++it) card_next_[it->first] = it->second;
+  for (auto it = j.polyhedra_before.rbegin(); it != j.polyhedra_before.rend(); ++it)
+    polyhedra_[it->first] = it->second;
+  nodes_.resize(j.nodes);
+  ribs_.resize(j.ribs);
+  faces_.resize(j.faces);
+  card_next_.resize(j.cards);
+  polyhedra_.resize(j.polyhedra);
+  shells_.resize(j.shells);
+  commit();
+}
+
+void SkeletonMesh::commit() {
+  journal_.active = false;
+  journal_.ribs_before.clear();
+  journal_.faces_before.clear();
+  journal_.cards_before.clear();
+  journal_.polyhedra_before.clear();
 }
 
 bool SkeletonMesh::is_valid(std::string* why) const {

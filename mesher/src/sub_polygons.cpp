@@ -15,6 +15,7 @@
 #include "dfnkit/kernel/orient.h"
 #include "dfnkit/kernel/quad_diagonals.h"
 #include "dfnkit/kernel/rolodex.h"
+#include "dfnkit/kernel/triangle_pair.h"
 #include "insertion_steps.h"
 
 namespace dfn::mesher::detail {
@@ -348,11 +349,87 @@ double smallest_cut_dihedral(const SkeletonMesh& m, Index p, const std::vector<I
   return smallest;
 }
 
+// Polyhedron P's shell as triangles and as the node pairs of its ribs, made when a snapped
+// loop needs them.
+struct ShellView {
+  bool ready = false;
+  Triangles tris;
+  std::vector<std::array<Point3, 2>> boxes;  // per triangle: lowest and highest corner
+  std::vector<std::pair<Index, Index>> ribs;  // sorted node pairs, smaller first
+};
+
+std::array<Point3, 2> box_of(const Point3& a, const Point3& b, const Point3& c) {
+  return {Point3{std::min({a.x, b.x, c.x}), std::min({a.y, b.y, c.y}), std::min({a.z, b.z, c.z})},
+          Point3{std::max({a.x, b.x, c.x}), std::max({a.y, b.y, c.y}), std::max({a.z, b.z, c.z})}};
+}
+
+bool boxes_meet(const std::array<Point3, 2>& u, const std::array<Point3, 2>& v) {
+  return u[0].x <= v[1].x && v[0].x <= u[1].x && u[0].y <= v[1].y && v[0].y <= u[1].y && u[0].z <= v[1].z &&
+         v[0].z <= u[1].z;
+}
+
+const ShellView& shell_view(const SkeletonMesh& m, Index P, ShellView& view) {
+  if (view.ready) return view;
+  view.ready = true;
+  std::vector<OrientedFace> shell;
+  m.youngest_shell(P, shell);
+  for (OrientedFace o : shell) {
+    const Face& fc = m.face(face_of(o));
+    face_triangles(fc, view.tris);
+    for (int k = 0; k < fc.corner_count(); ++k) {
+      const Rib& rb = m.rib(fc.ribs[k]);
+      view.ribs.emplace_back(std::min(rb.nodes[0], rb.nodes[1]), std::max(rb.nodes[0], rb.nodes[1]));
+    }
+  }
+  for (const auto& t : view.tris) view.boxes.push_back(box_of(m.node(t[0]), m.node(t[1]), m.node(t[2])));
+  std::sort(view.ribs.begin(), view.ribs.end());
+  return view;
+}
+
+// Does a triangle of `tris` meet the shell anywhere but at shared corners and edges, or
+// (being a diagonal of the loop) join two nodes that a shell rib joins already? Decided
+// exactly (kernel::triangle_pair_contact); bounding boxes only skip pairs apart.
+bool crosses_shell(const SkeletonMesh& m, const ShellView& shell, const std::vector<Index>& nodes,
+                   const std::vector<Index>& ribs, const Triangles& tris) {
+  for (const auto& t : tris) {
+    const Point3 &a = m.node(t[0]), &b = m.node(t[1]), &c = m.node(t[2]);
+    if (kernel::are_collinear(a, b, c)) return true;
+    for (int k = 0; k < 3; ++k) {
+      const Index u = t[k], v = t[(k + 1) % 3];
+      if (loop_rib(nodes, ribs, u, v) == kNone &&
+          std::binary_search(shell.ribs.begin(), shell.ribs.end(), std::make_pair(std::min(u, v), std::max(u, v))))
+        return true;
+    }
+    const auto box = box_of(a, b, c);
+    for (std::size_t j = 0; j < shell.tris.size(); ++j) {
+      if (!boxes_meet(box, shell.boxes[j])) continue;
+      const auto& w = shell.tris[j];
+      if (kernel::triangle_pair_contact(a, b, c, m.node(w[0]), m.node(w[1]), m.node(w[2])) ==
+          kernel::TrianglePairContact::Overlapping)
+        return true;
+    }
+  }
+  return false;
+}
+
+// Do two pieces of one polyhedron's cut cross each other (snapping can bring two loops of
+// one cut together)?
+bool pieces_cross(const SkeletonMesh& m, const std::vector<Piece>& pieces) {
+  for (std::size_t i = 0; i < pieces.size(); ++i)
+    for (std::size_t j = i + 1; j < pieces.size(); ++j)
+      for (const auto& t : pieces[i].tris)
+        for (const auto& u : pieces[j].tris)
+          if (kernel::triangle_pair_contact(m.node(t[0]), m.node(t[1]), m.node(t[2]), m.node(u[0]), m.node(u[1]),
+                                            m.node(u[2])) == kernel::TrianglePairContact::Overlapping)
+            return true;
+  return false;
+}
+
 // The checked triangles of a simple loop of P's cut in `tris`; returns why it cannot be
 // meshed, or nullptr. Triangulated in the fracture's coordinate plane, or, if snapping bent
 // the loop too much for that, in the plane that best fits the loop (Newell's normal).
 const char* triangulate_loop(SkeletonMesh& m, const Fracture& f, Index P, const std::vector<Index>& nodes,
-                             const std::vector<Index>& ribs, Index first_new_node, Triangles& tris) {
+                             const std::vector<Index>& ribs, Index first_new_node, ShellView& shell, Triangles& tris) {
   int axis = f.polygon.projection_axis();
   tris = triangulate_sub_polygon(m, axis, nodes);
   if (tris.empty()) tris = triangulate_sub_polygon(m, axis = newell_axis(m, nodes), nodes);
@@ -369,13 +446,16 @@ const char* triangulate_loop(SkeletonMesh& m, const Fracture& f, Index P, const 
   if (overlaps_existing_face(m, nodes, ribs, tris)) return "would overlap an existing face after snapping";
   const bool snapped_loop = std::any_of(nodes.begin(), nodes.end(), [&](Index n) { return n < first_new_node; });
   if (snapped_loop && !cut_points_into(m, P, nodes, ribs, tris)) return "would leave its polyhedron after snapping";
+  // A plane's section of a non-convex polyhedron may wrap around a dent of its shell.
+  if ((snapped_loop || !m.polyhedron(P).convex) && crosses_shell(m, shell_view(m, P, shell), nodes, ribs, tris))
+    return "would cross its polyhedron's shell after snapping";
   return nullptr;
 }
 
 // One simple loop of P's cut: collapsed, incorporated, or triangulated into a piece (or the
 // cut's failure).
 void add_loop(SkeletonMesh& m, Fracture& f, Index P, Loop&& loop, Index first_new_node,
-              const InsertionOptions& options, PolyhedronCut& cut) {
+              const InsertionOptions& options, ShellView& shell, PolyhedronCut& cut) {
   auto& [nodes, ribs] = loop;
   if (nodes.size() < 3) {
     ++f.collapsed_sub_polygons;
@@ -388,7 +468,7 @@ void add_loop(SkeletonMesh& m, Fracture& f, Index P, Loop&& loop, Index first_ne
     return;
   }
   Triangles tris;
-  if (const char* failure = triangulate_loop(m, f, P, nodes, ribs, first_new_node, tris)) {
+  if (const char* failure = triangulate_loop(m, f, P, nodes, ribs, first_new_node, shell, tris)) {
     if (cut.failure.empty()) cut.failure = failure;
     return;
   }
@@ -411,13 +491,16 @@ PolyhedronCut cut_sub_polygons(SkeletonMesh& m, Fracture& f, const Scratch& s, I
                                const std::vector<CutFace>& cfs, Index first_new_node,
                                const InsertionOptions& options) {
   PolyhedronCut cut;
+  ShellView shell;
   std::vector<std::uint8_t> used(cfs.size(), 0);
   for (std::size_t start = 0; start < cfs.size(); ++start) {
     if (used[start]) continue;
     auto [nodes, ribs] = build_sub_polygon(m, s, cfs, start, used);
     for (Loop& loop : simple_loops(std::move(nodes), std::move(ribs)))
-      add_loop(m, f, P, std::move(loop), first_new_node, options, cut);
+      add_loop(m, f, P, std::move(loop), first_new_node, options, shell, cut);
   }
+  if (cut.failure.empty() && cut.pieces.size() > 1 && pieces_cross(m, cut.pieces))
+    cut.failure = "has pieces that cross each other after snapping";
   return cut;
 }
 

@@ -176,6 +176,29 @@ ConeTiling best_cone_tiling(const tetgen::Shell& ts, const Parameters& parameter
   return c;
 }
 
+// TetGen's mesh of the shell, and when TetGen fails (some near-degenerate shells stop it on
+// an internal assertion), its mesh of the same shell with the points in reverse order: the
+// order of insertion decides which degenerate configurations it meets. Defects of the shell
+// itself (ShellError) fail at once. The result lists the shell's points in their order.
+tetgen::TetMesh tetrahedralize_either_order(const tetgen::Shell& ts, const tetgen::TetrahedralizeOptions& options) {
+  try {
+    return tetgen::tetrahedralize_shell(ts, options);
+  } catch (const tetgen::ShellError&) {
+    throw;
+  } catch (const kernel::Error&) {
+    const std::int32_t n = std::int32_t(ts.points.size());
+    tetgen::Shell reversed;
+    reversed.points.assign(ts.points.rbegin(), ts.points.rend());
+    for (const auto& t : ts.triangles) reversed.triangles.push_back({n - 1 - t[0], n - 1 - t[1], n - 1 - t[2]});
+    tetgen::TetMesh tm = tetgen::tetrahedralize_shell(reversed, options);
+    std::reverse(tm.points.begin(), tm.points.begin() + n);
+    for (auto& t : tm.tets)
+      for (auto& k : t)
+        if (k < n) k = n - 1 - k;
+    return tm;
+  }
+}
+
 // TetGen's mesh of the shell (interior points only) when it is to be used: tried as the
 // cones say, kept when it has the better worst gamma or when there are no cones. A shell
 // that neither tiles is an input error naming the fracture that made the polyhedron.
@@ -184,7 +207,7 @@ std::optional<tetgen::TetMesh> tetgen_mesh(const tetgen::Shell& ts, const ConeTi
   if (!cones.try_tetgen) return std::nullopt;
   tetgen::TetMesh tm;
   try {
-    tm = tetgen::tetrahedralize_shell(ts, options);
+    tm = tetrahedralize_either_order(ts, options);
   } catch (const kernel::Error& e) {
     if (cones.quality >= 0) return std::nullopt;
     // Name the fracture that made this polyhedron: its snapping is what folded the shell.

@@ -48,6 +48,12 @@ struct InsertionCounts {
   /// meshed).
   std::size_t retried_polyhedra = 0;
   std::size_t retried_for_angle = 0;
+  /// Snapping backed off (docs/mesher.md): attempts refused by the exact checks and rolled
+  /// back, the snap targets (nodes) declined after them, and whether the fracture was in
+  /// the end inserted without snapping.
+  std::size_t snap_attempts = 0;
+  std::size_t declined_snaps = 0;
+  bool snapping_abandoned = false;
 };
 
 /// A fracture and what its insertion did.

@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dfnkit/mesh/mesh.h"
@@ -216,7 +217,34 @@ class SkeletonMesh {
   /// closed shells). Returns false and says what is wrong in `why` on the first failure.
   bool is_valid(std::string* why = nullptr) const;
 
+  // --- transactions -------------------------------------------------------------------------
+  /// Starts recording changes so that `rollback` can undo them: a fracture's insertion is
+  /// tried, and undone when exact checks refuse what it made (fracture_insertion.h). The
+  /// arrays are append-only, so their sizes and the first value of every existing entry
+  /// changed afterwards are all that is kept: the cost is that of the changes, not the mesh.
+  void begin_transaction();
+  /// Restores the mesh as it was at begin_transaction and stops recording.
+  void rollback();
+  /// Keeps the changes and stops recording.
+  void commit();
+  bool in_transaction() const { return journal_.active; }
+
  private:
+  // Existing entries as they were before the transaction's first change to them.
+  struct Journal {
+    bool active = false;
+    std::size_t nodes = 0, ribs = 0, faces = 0, cards = 0, polyhedra = 0, shells = 0;
+    std::vector<std::pair<Index, Rib>> ribs_before;
+    std::vector<std::pair<Index, Face>> faces_before;
+    std::vector<std::pair<Card, Card>> cards_before;
+    std::vector<std::pair<Index, Polyhedron>> polyhedra_before;
+  };
+  // Writable entries, recorded in the journal first when it is active.
+  Rib& rib_to_change(Index r);
+  Face& face_to_change(Index f);
+  Card& card_to_change(Card c);
+  Polyhedron& polyhedron_to_change(Index p);
+
   Index new_rib(Index a, Index b, Index father);
   void link_card(Card c);
   void unlink_card(Card c);
@@ -232,6 +260,7 @@ class SkeletonMesh {
   std::vector<Index> node_coarse_offsets_;
   std::vector<Index> node_coarse_;
   std::size_t coarse_ribs_ = 0, coarse_faces_ = 0, unmatched_surface_cells_ = 0;
+  Journal journal_;
 };
 
 /// The triangles of face f in its orientation: itself, or a quadrilateral's two triangles
