@@ -18,3 +18,11 @@ target_compile_options(make_box_msh PRIVATE -Wall -Wextra)
 add_executable(random_networks random_networks.cpp)
 target_link_libraries(random_networks PRIVATE dfnkit::mesher dfnkit::converters)
 target_compile_options(random_networks PRIVATE -Wall -Wextra)
+
+# The random survey of issue 10's goals (refused, invalid, holes, time-outs, crashes, memory),
+# each network in a forked child; its generator (survey_network.h) and classification
+# (survey_outcome.h) are shared with tests/test_survey_property.cpp. See docs/benchmarks.md,
+# "Fidelity". It supersedes random_networks, whose figures docs/mesher.md still quotes.
+add_executable(random_survey random_survey.cpp)
+target_link_libraries(random_survey PRIVATE dfnkit::mesher dfnkit::converters)
+target_compile_options(random_survey PRIVATE -Wall -Wextra)

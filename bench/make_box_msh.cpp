@@ -3,8 +3,11 @@
 //
 //   make_box_msh NX NY NZ OUT [--type hex|tet|prism|pyramid] [--binary] [--ascii]
 //                [--no-boundary] [--format msh22|msh41|vtu|exo] [--entity-per-group]
+//                [--box X0,Y0,Z0,X1,Y1,Z1]
 //
-// The box is [0, NX] x [0, NY] x [0, NZ] (integer coordinates, so exact in every format).
+// The box is [0, NX] x [0, NY] x [0, NZ] (integer coordinates, so exact in every format), or
+// the one --box gives (the coarse mesh `dfnconvert mesh --box ... --cells NX,NY,NZ` refines,
+// for `dfnconvert check --coarse`; bench/berre_fidelity.py uses it).
 // The format comes from OUT's extension unless --format is given; --binary writes binary
 // .msh, --ascii ASCII VTU. --entity-per-group gives every cell the entity tag of its physical
 // group (one volume entity, one per side: what Gmsh writes for a meshed box) instead of the
@@ -13,6 +16,7 @@
 
 #include <charconv>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <string>
@@ -28,7 +32,8 @@ namespace {
 int usage(const char* why) {
   std::fprintf(stderr,
                "make_box_msh: %s\nusage: make_box_msh NX NY NZ OUT [--type hex|tet|prism|pyramid] [--binary] "
-               "[--ascii] [--no-boundary] [--format msh22|msh41|vtu|exo] [--entity-per-group]\n",
+               "[--ascii] [--no-boundary] [--format msh22|msh41|vtu|exo] [--entity-per-group] "
+               "[--box X0,Y0,Z0,X1,Y1,Z1]\n",
                why);
   return 2;
 }
@@ -36,6 +41,21 @@ int usage(const char* why) {
 bool parse_count(std::string_view s, int& out) {
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
   return ec == std::errc() && end == s.data() + s.size() && out >= 1;
+}
+
+// Six comma-separated numbers, read with strtod as dfnconvert reads --box.
+bool parse_box(const char* text, dfn::io::BoxSpec& spec) {
+  double v[6];
+  const char* p = text;
+  for (int k = 0; k < 6; ++k) {
+    char* end = nullptr;
+    v[k] = std::strtod(p, &end);
+    if (end == p || (k < 5 && *end != ',') || (k == 5 && *end != '\0')) return false;
+    p = end + 1;
+  }
+  spec.min = {v[0], v[1], v[2]};
+  spec.max = {v[3], v[4], v[5]};
+  return true;
 }
 
 }  // namespace
@@ -47,7 +67,7 @@ int main(int argc, char** argv) {
     if (!parse_count(argv[1 + a], spec.cells[std::size_t(a)])) return usage("NX, NY and NZ must be positive integers");
   const std::string out = argv[4];
   dfn::io::MeshWriteOptions options;
-  bool format_given = false, entity_per_group = false;
+  bool format_given = false, entity_per_group = false, box_given = false;
   try {
     for (int i = 5; i < argc; ++i) {
       const std::string_view arg = argv[i];
@@ -55,7 +75,10 @@ int main(int argc, char** argv) {
       else if (arg == "--ascii") options.ascii = true;
       else if (arg == "--no-boundary") spec.boundary_faces = false;
       else if (arg == "--entity-per-group") entity_per_group = true;
-      else if (arg == "--type" && i + 1 < argc) spec.type = dfn::io::cell_type_from_box_name(argv[++i]);
+      else if (arg == "--box" && i + 1 < argc) {
+        if (!parse_box(argv[++i], spec)) return usage("--box expects X0,Y0,Z0,X1,Y1,Z1");
+        box_given = true;
+      } else if (arg == "--type" && i + 1 < argc) spec.type = dfn::io::cell_type_from_box_name(argv[++i]);
       else if (arg == "--format" && i + 1 < argc) {
         const auto f = dfn::io::parse_mesh_format(argv[++i]);
         if (!f) return usage("unknown --format");
@@ -65,8 +88,10 @@ int main(int argc, char** argv) {
         return usage(("unknown argument " + std::string(arg)).c_str());
       }
     }
-    spec.min = {0, 0, 0};
-    spec.max = {double(spec.cells[0]), double(spec.cells[1]), double(spec.cells[2])};
+    if (!box_given) {
+      spec.min = {0, 0, 0};
+      spec.max = {double(spec.cells[0]), double(spec.cells[1]), double(spec.cells[2])};
+    }
     if (!format_given) options.format = dfn::io::format_from_extension(out);
     dfn::io::Mesh mesh = dfn::io::generate_box(spec);
     if (entity_per_group) mesh.cell_entity = mesh.cell_physical;
