@@ -16,7 +16,8 @@ and in tetrahedral and prismatic boxes, it:
 
 1. runs `dfnconvert mesh --box ... --cells ... --cell-type ... --fractures CSV --tol-dist
    --tol-angle -o X.msh --stats X.json` under a time-out and an address-space limit
-   (RLIMIT_AS), recording exit code, error message, wall seconds and peak RSS (wait4);
+   (RLIMIT_AS, via prlimit), recording exit code, error message, wall seconds and peak RSS
+   (GNU time);
 2. runs `dfnconvert check X.msh --fractures CSV --coarse BOX.msh --tol-dist --tol-angle`
    (BOX.msh written by bench/make_box_msh --box, the coarse mesh the run refined);
 3. reads X.msh with meshio and measures, without dfnkit: tetrahedra, signed volumes (<= 0
@@ -45,7 +46,6 @@ import argparse
 import json
 import math
 import os
-import resource
 import subprocess
 import sys
 import threading
@@ -92,21 +92,31 @@ THESIS_INPUTS = {1: "fl_case1.json", 2: "fl_case2.json", 3: "fl_case3.json", 4: 
 # ----------------------------------------------------------------------------- processes
 
 def run_limited(cmd, timeout, memory_bytes, log_path):
-    """Runs cmd with RLIMIT_AS and a wall-clock time-out; stdout+stderr to log_path.
-    Returns exit code (negative: signal), seconds, peak RSS in MB, timed-out flag."""
-    def limit():
-        resource.setrlimit(resource.RLIMIT_AS, (memory_bytes, memory_bytes))
+    """Runs cmd under `prlimit --as` (RLIMIT_AS) and GNU time (peak RSS of cmd itself: a child
+    forked from this Python process would report Python's size, which the high-water mark
+    keeps across exec), with a wall-clock time-out; output to log_path. Returns exit code
+    (negative: killed by that signal), seconds, peak RSS in MB, timed-out flag."""
+    rss_path = log_path + ".rss"
+    wrapped = ["/usr/bin/time", "-f", "%M", "-o", rss_path, "prlimit", f"--as={memory_bytes}", "--"] + cmd
     with open(log_path, "w") as log:
         t0 = time.monotonic()
-        p = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, preexec_fn=limit)
+        p = subprocess.Popen(wrapped, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         timed_out = []
-        timer = threading.Timer(timeout, lambda: (timed_out.append(1), p.kill()))
+        timer = threading.Timer(timeout, lambda: (timed_out.append(1), os.killpg(p.pid, 9)))
         timer.start()
-        _, status, ru = os.wait4(p.pid, 0)
+        code = p.wait()
         timer.cancel()
-        p.returncode = os.waitstatus_to_exitcode(status)
         seconds = time.monotonic() - t0
-    return p.returncode, seconds, ru.ru_maxrss / 1024.0, bool(timed_out)
+    rss, lines = 0.0, []
+    try:
+        lines = [l.strip() for l in open(rss_path) if l.strip()]
+        rss = int(lines[-1]) / 1024.0
+    except (OSError, ValueError, IndexError):
+        pass
+    for l in lines:  # GNU time: "Command terminated by signal N"
+        if l.startswith("Command terminated by signal"):
+            code = -int(l.split()[-1])
+    return code, seconds, rss, bool(timed_out)
 
 
 def error_message(log_path):

@@ -7,7 +7,7 @@
 // seed (apart from time-outs, which depend on the machine). Supersedes random_networks.
 //
 //   random_survey RUNS SEED [--first R] [--only R] [--timeout S] [--memory-mb M]
-//                 [--dump DIR] [-v] [--list]
+//                 [--dump DIR] [--dump-only OUTCOMES] [-v] [--list]
 //
 //   --first R      survey networks R .. R+RUNS-1 (default 0)
 //   --only R       network R alone (RUNS is ignored): the replay of one failure
@@ -16,6 +16,7 @@
 //                  PZGenGrid box, TolDist, TolAngle, each fracture with its limit; replay with
 //                  `dfnconvert mesh DIR/s<SEED>_r<R>.json -o out.msh`) and .csv (the polygons,
 //                  first row the box; with dfnconvert the limits become --limit's)
+//   --dump-only L  dump only these outcomes (comma-separated names, e.g. refused,invalid,error)
 //   -v             one line per network that is not ok, with its replay command
 //   --list         print each network's description and do not mesh
 //
@@ -49,14 +50,14 @@ struct Options {
   std::uint64_t seed = 0;
   unsigned timeout = 60;
   long memory_mb = 4096;
-  std::string dump;
+  std::string dump, dump_only;
   bool verbose = false, list = false;
 };
 
 int usage(const char* why) {
   std::fprintf(stderr,
                "random_survey: %s\nusage: random_survey RUNS SEED [--first R] [--only R] [--timeout S] "
-               "[--memory-mb M] [--dump DIR] [-v] [--list]\n",
+               "[--memory-mb M] [--dump DIR] [--dump-only OUTCOMES] [-v] [--list]\n",
                why);
   return 2;
 }
@@ -75,6 +76,7 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "--timeout" && more) o.timeout = unsigned(std::atoi(argv[++i]));
     else if (a == "--memory-mb" && more) o.memory_mb = std::atol(argv[++i]);
     else if (a == "--dump" && more) o.dump = argv[++i];
+    else if (a == "--dump-only" && more) o.dump_only = "," + std::string(argv[++i]) + ",";
     else return false;
   }
   return o.runs >= 0 && o.timeout > 0 && o.memory_mb > 0;
@@ -259,7 +261,8 @@ int main(int argc, char** argv) {
     const Result r = run_forked(net, o);
     tally.add(r);
     if (r.outcome == Outcome::Ok) continue;
-    if (!o.dump.empty()) dump(net, o.dump);
+    const std::string name = "," + std::string(survey::to_string(r.outcome)) + ",";
+    if (!o.dump.empty() && (o.dump_only.empty() || o.dump_only.find(name) != std::string::npos)) dump(net, o.dump);
     if (!o.verbose) continue;
     std::string msg = r.message.substr(0, 400);
     std::printf("seed %llu run %d: %s: %s\n    network: %s\n    replay: random_survey 1 %llu --only %d -v\n",
