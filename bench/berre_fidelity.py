@@ -4,10 +4,13 @@
 One command (from the repository root, after `cmake --preset release && cmake --build
 --preset release`):
 
-    nice python3 bench/berre_fidelity.py [--grids quick|full] [--cases 1,2,3,4]
+    nice bench/berre_fidelity.py [--grids quick|full] [--cases 1,2,3,4]
         [--exe build/release/apps/dfnconvert/dfnconvert] [--make-box build/release/bench/make_box_msh]
         [--jobs 1] [--timeout 600] [--memory-mb 4096] [--work /tmp/dfnkit-fidelity]
         [--json FILE] [--md FILE] [--no-thesis] [--no-gmsh-check]
+
+Needs Debian's python3 (numpy, python3-meshio, python3-gmsh), GNU time (/usr/bin/time) and
+prlimit (util-linux).
 
 For each case (tests/data/berre2021/csv/case{1..4}.csv; the box is the CSV's first row) at the
 thesis' tolerances (TolDist/TolAngle: case 1 5/0.1, case 2 0.1/0.1, case 3 0.0022/0.012,
