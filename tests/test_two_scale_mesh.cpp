@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "dfnkit/io/box.h"
+#include "dfnkit/io/fracture_json.h"
 #include "dfnkit/io/two_scale_check.h"
 #include "dfnkit/kernel/error.h"
 #include "dfnkit/mesher/two_scale_mesh.h"
@@ -440,5 +441,33 @@ TEST_CASE("a surface that snapping folds onto itself is refused by name, never w
     CHECK(report.ok());  // (a later fix may mesh it; it must then be valid)
   } catch (const kernel::InputError& e) {
     CHECK_THAT(std::string(e.what()), Catch::Contains("fracture 1") && Catch::Contains("folds onto itself"));
+  }
+}
+
+// A network of bench/random_survey (seed 2, run 662: ten fractures, near-degenerate
+// placements, in a 3x3x2 box of tetrahedra) whose volume stage crashed the process inside
+// TetGen (SIGSEGV in recoverboundary). TetGen's crash is now caught like its assertions: the
+// run is valid or refused naming a fracture, never a dead process.
+TEST_CASE("a shell that crashed TetGen: valid, or refused by name") {
+  const io::DfnConfig cfg =
+      io::read_dfn_config(std::string(DFNKIT_TEST_DATA) + "/survey/tetgen_segfault_s2_r662.json");
+  REQUIRE(cfg.grid);
+  const io::Mesh coarse = box(cfg.grid->cell_type, cfg.grid->cells[0], cfg.grid->cells[1], cfg.grid->cells[2],
+                              cfg.grid->box.min, cfg.grid->box.max);
+  TwoScaleOptions options;
+  options.tol_dist = *cfg.tol_dist;
+  options.tol_angle = *cfg.tol_angle;
+  try {
+    const auto r = build_two_scale_mesh(coarse, cfg.fractures, options);
+    io::TwoScaleCheckOptions o;
+    o.coarse = &coarse;
+    o.fractures = &cfg.fractures;
+    o.tol_dist = options.tol_dist;
+    o.tol_angle = options.tol_angle;
+    const auto report = io::check_two_scale_mesh(r.mesh, o);
+    INFO(io::format_report(report));
+    CHECK(report.ok());
+  } catch (const kernel::InputError& e) {
+    CHECK_THAT(std::string(e.what()), Catch::Contains("fracture "));
   }
 }

@@ -9,6 +9,7 @@
 #include <charconv>
 #include <csetjmp>
 #include <csignal>
+#include <sys/time.h>
 #include <cstdio>
 #include <fcntl.h>
 #include <unistd.h>
@@ -294,8 +295,16 @@ void release_after_failure(tetgenmesh* m) {
 // a clear error instead of a dead process. abort() releases its lock before it raises the
 // signal, so later aborts still work. The abandoned mesh cannot be freed safely; it is
 // parked in `abandoned()` (reachable, so leak checkers do not report it).
+// The same way out serves two more failures of TetGen 1.5 seen on degenerate shells: a loop
+// that does not end (in recoversegments; a CPU-time limit, SIGVTALRM, bounds every run) and a
+// segmentation fault (in recoverboundary) inside its own pools.
+// CPU seconds one TetGen run may take. The shells are one polyhedron each (tens to a few
+// thousand triangles), which TetGen meshes in milliseconds; a run this long is stuck.
+constexpr int kTetgenCpuSeconds = 10;
 thread_local sigjmp_buf* abort_target = nullptr;
-extern "C" void jump_out_of_tetgen(int) {
+thread_local volatile std::sig_atomic_t abort_signal = 0;
+extern "C" void jump_out_of_tetgen(int sig) {
+  abort_signal = sig;
   if (abort_target) siglongjmp(*abort_target, 1);
 }
 std::vector<tetgenmesh*>& abandoned() {
@@ -324,11 +333,22 @@ class AbortTrap {
     sa.sa_handler = jump_out_of_tetgen;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGABRT, &sa, &previous_);
+    sigaction(SIGSEGV, &sa, &previous_segv_);
+    sigaction(SIGVTALRM, &sa, &previous_alarm_);
+    abort_signal = 0;
     abort_target = target;
+    itimerval limit{};
+    limit.it_value.tv_sec = kTetgenCpuSeconds;
+    setitimer(ITIMER_VIRTUAL, &limit, &previous_timer_);
   }
   ~AbortTrap() {
+    itimerval off{};
+    setitimer(ITIMER_VIRTUAL, &off, nullptr);
     abort_target = nullptr;
+    sigaction(SIGVTALRM, &previous_alarm_, nullptr);
+    sigaction(SIGSEGV, &previous_segv_, nullptr);
     sigaction(SIGABRT, &previous_, nullptr);
+    setitimer(ITIMER_VIRTUAL, &previous_timer_, nullptr);
     std::fflush(stdout);
     std::fflush(stderr);
     if (saved_out_ >= 0) {
@@ -344,7 +364,8 @@ class AbortTrap {
   AbortTrap& operator=(const AbortTrap&) = delete;
 
  private:
-  struct sigaction previous_ {};
+  struct sigaction previous_ {}, previous_segv_ {}, previous_alarm_ {};
+  itimerval previous_timer_{};
   int saved_out_ = -1, saved_err_ = -1;
 };
 
@@ -426,10 +447,16 @@ TetgenOutput run_tetgen(const Shell& shell, const std::string& switches) {
       release_after_failure(mesh);
       tetgen_fail(1, "TetGen failed: out of memory");
     }
-    if (!mesh)
-      tetgen_fail(11, "TetGen stopped on an internal assertion (a degenerate or "
-                      "self-intersecting shell of " + std::to_string(n) + " points, " +
-                      std::to_string(nt) + " triangles; switches \"" + switches + "\")");
+    if (!mesh) {
+      const std::string shell_is = "shell of " + std::to_string(n) + " points, " + std::to_string(nt) +
+                                   " triangles; switches \"" + switches + "\"";
+      if (abort_signal == SIGVTALRM)
+        tetgen_fail(12, "TetGen ran past its limit of " + std::to_string(kTetgenCpuSeconds) +
+                            " CPU seconds (a degenerate " + shell_is + ")");
+      if (abort_signal == SIGSEGV)
+        tetgen_fail(13, "TetGen crashed (segmentation fault) on a degenerate or self-intersecting " + shell_is);
+      tetgen_fail(11, "TetGen stopped on an internal assertion (a degenerate or self-intersecting " + shell_is + ")");
+    }
     delete mesh;
   }
 
