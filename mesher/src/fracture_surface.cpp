@@ -126,6 +126,15 @@ bool is_manifold_shell(const SkeletonMesh& m, Index p) {
   return true;
 }
 
+// Does polyhedron p own both sides of a face of its shell (a fin inside it)?
+bool wraps_a_face(const SkeletonMesh& m, Index p) {
+  std::vector<OrientedFace> shell;
+  m.youngest_shell(p, shell);
+  for (OrientedFace o : shell)
+    if (m.face(face_of(o)).polyhedra[0] == m.face(face_of(o)).polyhedra[1]) return true;
+  return false;
+}
+
 // The polyhedra on both sides of the new surface (Algorithm 3.1.1), replacing the one cut.
 // Each new face must then separate two polyhedra. When snapping left a cut that does not (a
 // piece bounded partly by collapsed loops) or that overlaps an existing face, the attempt is
@@ -160,6 +169,10 @@ void split_polyhedron(SkeletonMesh& m, Fracture& f, Scratch& s, Index P, const s
   // A pinch is refused only while another attempt can avoid it; the last one keeps it (the
   // volume stage meshes such a shell when it can, or names the fracture).
   const bool can_retry = s.backoff && !s.backoff->final();
+  for (Index p : made)
+    if (wraps_a_face(m, p))
+      refuse("after snapping, a polyhedron in coarse element " + std::to_string(coarse) +
+             " lies on both sides of one face; lower TolDist or TolAngle");
   for (Index p : made)
     if (can_retry && !is_manifold_shell(m, p))
       refuse("after snapping, a polyhedron in coarse element " + std::to_string(coarse) +

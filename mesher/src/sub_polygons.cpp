@@ -25,11 +25,15 @@ using Loop = std::pair<std::vector<Index>, std::vector<Index>>;  // nodes, and t
 
 // Algorithm 3.3.2, BuildSubPolygon: from face to face of cfs through the exit rib, from face
 // `start` back to it (marked in `used`). pts[j] is where step j leaves face via[j].
-void walk_cut_faces(const Scratch& s, const std::vector<CutFace>& cfs, std::size_t start,
+// Returns false when the walk does not come back to `start` within one visit per cut face:
+// snapping can make a rib the exit of more than two cut faces, and the walk would then go
+// round a loop that does not hold its start.
+bool walk_cut_faces(const Scratch& s, const std::vector<CutFace>& cfs, std::size_t start,
                     std::vector<std::uint8_t>& used, std::vector<Index>& pts, std::vector<Index>& via) {
   std::size_t cur = start;
   Index entry = cfs[start].rib_in;
-  while (true) {
+  for (std::size_t step = 0;; ++step) {
+    if (step >= cfs.size()) return false;
     used[cur] = 1;
     const Index exit = cfs[cur].rib_in == entry ? cfs[cur].rib_out : cfs[cur].rib_in;
     pts.push_back(s.rib_point[exit]);
@@ -43,7 +47,7 @@ void walk_cut_faces(const Scratch& s, const std::vector<CutFace>& cfs, std::size
     DFN_ASSERT(next < cfs.size(), "the cut of a closed shell is a closed loop");
     if (next == cfs.size()) throw kernel::AssertionError("sub-polygon loop is open");
     entry = exit;
-    if (next == start) break;
+    if (next == start) return true;
     cur = next;
   }
 }
@@ -51,9 +55,10 @@ void walk_cut_faces(const Scratch& s, const std::vector<CutFace>& cfs, std::size
 // The sub-polygon that starts at cut face `start`: its nodes (repeats of a snapped point
 // dropped) and the rib of each edge, ribs[j] joining nodes[j] and nodes[j + 1].
 Loop build_sub_polygon(const SkeletonMesh& m, const Scratch& s, const std::vector<CutFace>& cfs, std::size_t start,
-                       std::vector<std::uint8_t>& used) {
+                       std::vector<std::uint8_t>& used, bool& closed) {
   std::vector<Index> pts, via;  // point sequence and the face each step crosses
-  walk_cut_faces(s, cfs, start, used, pts, via);
+  closed = walk_cut_faces(s, cfs, start, used, pts, via);
+  if (!closed) return {};
   // Step j runs from pts[j-1] to pts[j].
   Loop loop;
   auto& [nodes, ribs] = loop;
@@ -495,7 +500,12 @@ PolyhedronCut cut_sub_polygons(SkeletonMesh& m, Fracture& f, const Scratch& s, I
   std::vector<std::uint8_t> used(cfs.size(), 0);
   for (std::size_t start = 0; start < cfs.size(); ++start) {
     if (used[start]) continue;
-    auto [nodes, ribs] = build_sub_polygon(m, s, cfs, start, used);
+    bool closed = true;
+    auto [nodes, ribs] = build_sub_polygon(m, s, cfs, start, used, closed);
+    if (!closed) {
+      if (cut.failure.empty()) cut.failure = "does not close after snapping";
+      continue;
+    }
     for (Loop& loop : simple_loops(std::move(nodes), std::move(ribs)))
       add_loop(m, f, P, std::move(loop), first_new_node, options, shell, cut);
   }
