@@ -24,7 +24,9 @@ add_library(dfnkit_converters STATIC
   src/parse_error.cpp
   src/two_scale_check.cpp
   src/two_scale_check_coarse.cpp
+  src/two_scale_check_fidelity.cpp
   src/two_scale_check_groups.cpp
+  src/two_scale_check_quality.cpp
   src/two_scale_check_volume.cpp
   src/vtu_read.cpp
   src/vtu_write.cpp

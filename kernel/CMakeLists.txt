@@ -9,6 +9,7 @@ add_library(dfnkit_kernel STATIC
   src/point_in_cell.cpp
   src/point_in_polygon.cpp
   src/point_in_triangle.cpp
+  src/polygon_area.cpp
   src/polygon_intersection.cpp
   src/quad_diagonals.cpp
   src/quality.cpp

@@ -9,6 +9,7 @@ add_library(dfnkit_mesh STATIC
   src/group_names.cpp
   src/mesh.cpp
   src/mesh_check.cpp
+  src/polygon_area_in_mesh.cpp
   src/sides.cpp
 )
 add_library(dfnkit::mesh ALIAS dfnkit_mesh)

@@ -16,6 +16,7 @@ set(_dfnkit_mesher_sources
   src/boundary_recovery.cpp
   src/small_fracture.cpp
   src/two_scale_mesh.cpp
+  src/fracture_areas.cpp
   src/intersections.cpp
   src/volume_mesh.cpp
   src/output_groups.cpp

@@ -38,7 +38,10 @@ endforeach()
 # Converters. Tests that cross-check with independent readers run Debian's python3 (meshio,
 # gmsh): DFNKIT_PYTHON, not whatever python3 comes first on PATH.
 find_program(DFNKIT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-foreach(module mesh msh vtu exodus fracture_list box)
+# Gmsh's SICN against python3-gmsh.
+target_compile_definitions(test_quality PRIVATE DFNKIT_PYTHON="${DFNKIT_PYTHON}"
+                           DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
+foreach(module mesh msh vtu exodus fracture_list box polygon_area)
   dfnkit_add_test(${module} dfnkit::converters)
   target_compile_definitions(test_${module} PRIVATE DFNKIT_PYTHON="${DFNKIT_PYTHON}"
                              DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
@@ -61,7 +64,8 @@ catch_discover_tests(test_dfnconvert TEST_PREFIX "dfnconvert: ")
 
 # Modules being written: each is registered once its test file exists.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_two_scale_check.cpp)
-  dfnkit_add_test(two_scale_check dfnkit::converters)
+  # The mesher makes good meshes for the clauses' tests to break.
+  dfnkit_add_test(two_scale_check dfnkit::converters dfnkit::mesher)
   target_compile_definitions(test_two_scale_check PRIVATE DFNKIT_PYTHON="${DFNKIT_PYTHON}"
                              DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
 endif()

@@ -442,7 +442,7 @@ TEST_CASE("dfnconvert mesh: CSV fractures default to recovered; Berre case 3 kee
   const std::vector<long> tri = surface_triangles(stats);
   REQUIRE(tri.size() == 8);
   for (long t : tri) CHECK(t > 0);
-  CHECK_THAT(r.out, Catch::Contains("8 fractures (8 meshed, 0 dropped)"));
+  CHECK_THAT(r.out, Catch::Contains("8 fractures (8 meshed, 0 partial, 0 dropped)"));
   // Truncated, 5 of them cover no coarse cell: exit 1, each named, nothing written.
   const std::string out_t = (d / "case3_truncated.msh").string();
   fs::remove(out_t);
@@ -451,7 +451,7 @@ TEST_CASE("dfnconvert mesh: CSV fractures default to recovered; Berre case 3 kee
   CHECK(t.code == 1);
   CHECK_THAT(t.out, Catch::Contains("fracture 1 (" + csv + ":3, limit truncated) has no surface: truncated") &&
                         Catch::Contains("fracture 7 (" + csv + ":9, limit truncated)") &&
-                        Catch::Contains("5 of 8 fractures have no surface"));
+                        Catch::Contains("5 of 8 fractures have no surface and"));
   CHECK_FALSE(fs::exists(out_t));
   // --help says which limit applies by default.
   const Run help = run("mesh --help");
@@ -480,7 +480,7 @@ TEST_CASE("dfnconvert mesh: a fracture outside the box is an error unless --allo
   CHECK(a.code == 0);
   CHECK(fs::exists(out));
   CHECK_THAT(a.out, Catch::Contains("warning: fracture 1 (" + csv + ":2, limit recovered) has no surface") &&
-                        Catch::Contains("2 fractures (1 meshed, 1 dropped)"));
+                        Catch::Contains("2 fractures (1 meshed, 0 partial, 1 dropped)"));
   const std::vector<long> tri = surface_triangles(stats);
   REQUIRE(tri.size() == 2);
   CHECK(tri[0] > 0);

@@ -510,3 +510,198 @@ TEST_CASE("a non-planar coarse face is taken as its convex hull, and said so") {
     CHECK(r.boundary_missing == 12);
   }
 }
+
+// ---- Fidelity and quality clauses, on meshes from the pipeline broken one way each ----------
+#include "dfnkit/mesher/two_scale_mesh.h"
+
+namespace {
+
+// A 3x3x3 hexahedral box with two recovered fractures: 0 = z 0.45 beyond the box on every
+// side (inside: area 1), 1 = x 0.55 inside it (area 0.8 x 0.8), crossing along x = 0.55,
+// z = 0.45. Exact insertion (TolAngle 0), so the check's bounds are tight.
+struct Pipeline {
+  Mesh coarse;
+  FractureList list;
+  Mesh fine;
+  TwoScaleCheckOptions options() const {
+    TwoScaleCheckOptions o;
+    o.coarse = &coarse;
+    o.fractures = &list;
+    o.tol_dist = 1e-4;
+    o.tol_angle = 0;
+    return o;
+  }
+};
+
+Pipeline pipeline() {
+  Pipeline p;
+  BoxSpec s;
+  s.min = {0, 0, 0};
+  s.max = {1, 1, 1};
+  s.cells = {3, 3, 3};
+  p.coarse = generate_box(s);
+  const auto spec = [](int index, std::vector<Point3> corners) {
+    FractureSpec f;
+    f.index = index;
+    f.material_id = 100 + index;
+    f.limit = dfn::FractureLimit::Recovered;
+    f.corners = std::move(corners);
+    return f;
+  };
+  p.list.fractures = {spec(0, {{-0.2, -0.2, 0.45}, {1.2, -0.2, 0.45}, {1.2, 1.2, 0.45}, {-0.2, 1.2, 0.45}}),
+                      spec(1, {{0.55, 0.1, 0.1}, {0.55, 0.9, 0.1}, {0.55, 0.9, 0.9}, {0.55, 0.1, 0.9}})};
+  dfn::mesher::Parameters prm;
+  prm.tol_dist = 1e-4;
+  prm.tol_angle = 0;
+  p.fine = dfn::mesher::build_two_scale_mesh(p.coarse, p.list, prm).mesh;
+  return p;
+}
+
+int group_tag(const Mesh& m, const std::string& name) {
+  for (const auto& g : m.physical_groups)
+    if (g.name == name) return g.tag;
+  FAIL("no group " << name);
+  return 0;
+}
+
+// A triangle of the group whose corners are all at least `margin` inside the square
+// [lo, hi]^2 of the two coordinates other than `axis`.
+std::size_t interior_triangle(const Mesh& m, int tag, int axis, double lo, double hi, double margin) {
+  for (std::size_t c = 0; c < m.cell_count(); ++c) {
+    if (m.cell_physical[c] != tag || m.cell_types[c] != CellType::Triangle) continue;
+    bool inside = true;
+    for (int k = 0; k < 3; ++k)
+      for (int a = 0; a < 3; ++a)
+        if (a != axis) {
+          const double x = m.nodes[std::size_t(m.cell(c)[k])][a];
+          inside = inside && x > lo + margin && x < hi - margin;
+        }
+    if (inside) return c;
+  }
+  FAIL("no interior triangle");
+  return 0;
+}
+
+}  // namespace
+
+TEST_CASE("the pipeline's mesh of two recovered fractures passes the fidelity clauses, areas known") {
+  const Pipeline p = pipeline();
+  const TwoScaleCheckReport r = check_two_scale_mesh(p.fine, p.options());
+  INFO(format_report(r));
+  CHECK(r.ok());
+  REQUIRE(r.fractures.size() == 2);
+  CHECK(r.fractures[0].area_checked);
+  CHECK(r.fractures[0].allowed_area == Approx(1).epsilon(1e-12));
+  CHECK(r.fractures[0].surface_area == Approx(1).epsilon(1e-9));
+  CHECK(r.fractures[1].allowed_area == Approx(0.64).epsilon(1e-12));
+  CHECK(r.fractures[1].surface_area == Approx(0.64).epsilon(1e-9));
+  CHECK(r.fractures[0].hole_rim_edges == 0);
+  CHECK(r.contacts == 1);
+  CHECK(r.missing_intersections == 0);
+  CHECK(r.degenerate_tetrahedra == 0);
+  // The quality split covers every tetrahedron once.
+  CHECK(r.gamma.count() == r.tetrahedra);
+  CHECK(r.gamma_at_fractures.count() + r.gamma_elsewhere.count() == r.tetrahedra);
+  CHECK(r.sicn_at_fractures.count() + r.sicn_elsewhere.count() == r.tetrahedra);
+  CHECK(r.gamma_at_fractures.count() > 0);
+  CHECK(r.sicn.min() > 0);
+  CHECK_THAT(format_report(r), Catch::Contains("SICN at fractures:"));
+  // Without the coarse mesh the domain is the fine tetrahedra: the same areas.
+  TwoScaleCheckOptions o = p.options();
+  o.coarse = nullptr;
+  const TwoScaleCheckReport alone = check_two_scale_mesh(p.fine, o);
+  INFO(format_report(alone));
+  CHECK(alone.ok());
+  CHECK(alone.fractures[1].allowed_area == Approx(0.64).epsilon(1e-12));
+}
+
+TEST_CASE("a fracture triangle removed from inside the polygon is a partial surface with a hole rim") {
+  const Pipeline p = pipeline();
+  const std::size_t c = interior_triangle(p.fine, group_tag(p.fine, "fracture_1"), 0, 0.1, 0.9, 0.05);
+  const Mesh fine = without_cell(p.fine, c);
+  const TwoScaleCheckReport r = check_two_scale_mesh(fine, p.options());
+  INFO(format_report(r));
+  CHECK_FALSE(r.ok());
+  REQUIRE(r.fractures.size() == 2);
+  CHECK(r.fractures[1].partial);
+  CHECK(r.fractures[1].hole_rim_edges == 3);
+  CHECK_FALSE(r.fractures[0].partial);
+  CHECK(has_problem(r, "fracture_1 (limit recovered) is partial: area"));
+  CHECK(has_problem(r, "a hole"));
+  // Truncated, the same surface is not compared (only emptiness counts for it).
+  TwoScaleCheckOptions o = p.options();
+  o.limit = dfn::FractureLimit::Truncated;
+  const TwoScaleCheckReport t = check_two_scale_mesh(fine, o);
+  CHECK_FALSE(t.fractures[1].partial);
+  CHECK(t.fractures[1].hole_rim_edges == 0);
+}
+
+TEST_CASE("an intersection group deleted is a missing intersection naming the pair") {
+  Pipeline p = pipeline();
+  const int tag = group_tag(p.fine, "intersection_0_1");
+  Mesh fine;
+  fine.nodes = p.fine.nodes;
+  for (const auto& g : p.fine.physical_groups)
+    if (g.name != "intersection_0_1") fine.physical_groups.push_back(g);
+  for (std::size_t c = 0; c < p.fine.cell_count(); ++c)
+    if (!(p.fine.cell_physical[c] == tag && p.fine.cell_types[c] == CellType::Line))
+      fine.add_cell(p.fine.cell_types[c], p.fine.cell(c), p.fine.cell_physical[c], p.fine.cell_entity[c], -1,
+                    p.fine.cell_coarse_id.empty() ? -1 : p.fine.cell_coarse_id[c]);
+  const TwoScaleCheckReport r = check_two_scale_mesh(fine, p.options());
+  INFO(format_report(r));
+  CHECK_FALSE(r.ok());
+  CHECK(r.contacts == 1);
+  CHECK(r.missing_intersections == 1);
+  CHECK(has_problem(r, "fractures 0 and 1 meet (intersecting) along"));
+  CHECK(has_problem(r, "there is no group intersection_0_1"));
+}
+
+namespace {
+
+// One tetrahedron (0,0,0) (1,0,0) (0,1,0) (0,0,1) as the star of a point P at height h above
+// its bottom face: three tetrahedra to the top vertex and the flat one under P, with its
+// four boundary faces as domain_boundary.
+Mesh star_with_flat_tetrahedron(double h) {
+  Mesh m;
+  m.nodes = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.3, 0.3, h}};
+  const i64 tets[4][4] = {{0, 1, 2, 4}, {0, 1, 4, 3}, {1, 2, 4, 3}, {2, 0, 4, 3}};
+  for (const auto& t : tets) m.add_cell(CellType::Tetrahedron, t, 1, 1, -1, 0);
+  const i64 faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};
+  for (const auto& f : faces) m.add_cell(CellType::Triangle, f, 2, 2, -1, -1);
+  m.physical_groups = {{3, 1, "matrix"}, {2, 2, "domain_boundary"}};
+  REQUIRE(m.is_valid());
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("a flattened tetrahedron is near-degenerate; a thin one is not") {
+  TwoScaleCheckOptions o;  // the mesh alone (--two-scale)
+  const TwoScaleCheckReport flat = check_two_scale_mesh(star_with_flat_tetrahedron(1e-15), o);
+  INFO(format_report(flat));
+  CHECK(flat.inverted_tetrahedra == 0);  // exactly positive, and still useless
+  CHECK(flat.degenerate_tetrahedra == 1);
+  CHECK_FALSE(flat.ok());
+  CHECK(has_problem(flat, "is near-degenerate: gamma"));
+  const TwoScaleCheckReport thin = check_two_scale_mesh(star_with_flat_tetrahedron(1e-4), o);
+  INFO(format_report(thin));
+  CHECK(thin.gamma.min() > 1e-5);
+  CHECK(thin.gamma.min() < 1e-3);
+  CHECK(thin.degenerate_tetrahedra == 0);
+  CHECK(thin.ok());
+  // The threshold is an option.
+  o.min_gamma = 1e-3;
+  CHECK(check_two_scale_mesh(star_with_flat_tetrahedron(1e-4), o).degenerate_tetrahedra == 1);
+}
+
+TEST_CASE("a fracture vertex of the pipeline's mesh moved off its plane fails the plane clause") {
+  Pipeline p = pipeline();
+  const std::size_t c = interior_triangle(p.fine, group_tag(p.fine, "fracture_1"), 0, 0.1, 0.9, 0.05);
+  Mesh fine = p.fine;
+  fine.nodes[std::size_t(fine.cell(c)[0])].x += 1e-3;  // beyond tol_dist 1e-4, TolAngle 0
+  const TwoScaleCheckReport r = check_two_scale_mesh(fine, p.options());
+  INFO(format_report(r));
+  CHECK_FALSE(r.ok());
+  CHECK(r.fractures[1].vertices_beyond_tol == 1);
+  CHECK(has_problem(r, "from the plane of fracture 1"));
+}

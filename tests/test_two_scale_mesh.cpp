@@ -397,3 +397,71 @@ TEST_CASE("a surface that snapping folds onto itself is refused by name, never w
     CHECK_THAT(std::string(e.what()), Catch::Contains("fracture 1") && Catch::Contains("folds onto itself"));
   }
 }
+
+TEST_CASE("fracture areas: a recovered fracture half outside the box is whole with half its area") {
+  const io::Mesh coarse = box(io::CellType::Prism, 3, 3, 3);
+  io::FractureList list;
+  list.fractures = {spec(0, {{0.5, 0, 0.45}, {1.5, 0, 0.45}, {1.5, 1, 0.45}, {0.5, 1, 0.45}}, io::FractureLimit::Recovered),
+                    spec(1, {{0.2, 0.3, 0.1}, {0.8, 0.3, 0.1}, {0.8, 0.3, 0.9}}, io::FractureLimit::Extended)};
+  Parameters p;
+  p.tol_angle = 0;
+  const auto r = build_two_scale_mesh(coarse, list, p);
+  check(coarse, r, list);
+  REQUIRE(r.stats.fractures.size() == 2);
+  const FractureStats& f0 = r.stats.fractures[0];
+  CHECK(f0.allowed_area == Approx(0.5).epsilon(1e-12));
+  CHECK(f0.surface_area == Approx(0.5).epsilon(1e-9));
+  CHECK(f0.area_ratio == Approx(1).epsilon(1e-9));
+  CHECK(f0.area_deficit_bound > 0);
+  CHECK(f0.max_plane_distance < 1e-12);
+  // Extended: at least the triangle's area 0.24 (the cells' whole cross-sections).
+  const FractureStats& f1 = r.stats.fractures[1];
+  CHECK(f1.allowed_area == Approx(0.24).epsilon(1e-12));
+  CHECK(f1.surface_area >= f1.allowed_area * (1 - 1e-9));
+  CHECK(incomplete_fractures(list, r.stats).empty());
+  const std::string json = stats_to_json(r.stats);
+  CHECK_THAT(json, Catch::Contains("\"allowed_area\"") && Catch::Contains("\"sicn_at_fractures\""));
+  CHECK(r.stats.gamma_at_fractures.count() + r.stats.gamma_elsewhere.count() == r.stats.tetrahedra);
+  CHECK(r.stats.sicn.count() == r.stats.tetrahedra);
+  CHECK(r.stats.sicn.min() > 0);
+}
+
+TEST_CASE("incomplete_fractures: left-out sub-polygons and an area deficit make a fracture partial") {
+  io::FractureList list;
+  list.fractures = {spec(3, {{0, 0, 0.5}, {1, 0, 0.5}, {1, 1, 0.5}}, io::FractureLimit::Recovered)};
+  list.fractures[0].file = "net.csv";
+  list.fractures[0].line = 4;
+  TwoScaleStats st;
+  FractureStats fs;
+  fs.index = 3;
+  fs.limit = "recovered";
+  fs.surface_triangles = 10;
+  fs.surface_area = 0.5;
+  fs.allowed_area = 0.5;
+  fs.area_deficit_bound = 0.01;
+  st.fractures = {fs};
+  CHECK(incomplete_fractures(list, st).empty());
+  st.fractures[0].skipped_sub_polygons = 2;
+  auto v = incomplete_fractures(list, st);
+  REQUIRE(v.size() == 1);
+  CHECK(v[0].partial);
+  CHECK(v[0].message == "fracture 3 (net.csv:4, limit recovered) is partial: 2 sub-polygons left out (holes)");
+  CHECK(empty_fractures(list, st).empty());
+  st.fractures[0].skipped_sub_polygons = 0;
+  st.fractures[0].surface_area = 0.45;
+  st.fractures[0].area_ratio = 0.9;
+  v = incomplete_fractures(list, st);
+  REQUIRE(v.size() == 1);
+  CHECK_THAT(v[0].message, Catch::Contains("is partial: area 0.45 of 0.5 allowed (ratio 0.9"));
+  // Within the bound, or truncated: not partial.
+  st.fractures[0].area_deficit_bound = 0.06;
+  CHECK(incomplete_fractures(list, st).empty());
+  st.fractures[0].area_deficit_bound = 0.01;
+  st.fractures[0].limit = "truncated";
+  CHECK(incomplete_fractures(list, st).empty());
+  // No surface at all: empty, not partial, in both functions.
+  st.fractures[0].surface_triangles = 0;
+  CHECK(incomplete_fractures(list, st).size() == 1);
+  CHECK_FALSE(incomplete_fractures(list, st)[0].partial);
+  CHECK(empty_fractures(list, st).size() == 1);
+}

@@ -35,6 +35,15 @@ CLI::App* add_check_command(CLI::App& app, CheckCommandLine& cli) {
                         default_text(dfn::io::kDefaultCheckTolDist) + ")")
       ->check(CLI::NonNegativeNumber)
       ->needs(fractures_opt);
+  check->add_option("--limit", cli.limit,
+                    "Limit every fracture was meshed with (as `mesh --limit`; default: each fracture's own): "
+                    "recovered and extended surfaces are held against the polygon's area inside the domain")
+      ->check(CLI::IsMember({"recovered", "extended", "truncated"}))
+      ->needs(fractures_opt);
+  check->add_option("--min-gamma", cli.min_gamma,
+                    "Tetrahedra with gamma below this are near-degenerate errors (default " +
+                        default_text(dfn::io::kDefaultCheckMinGamma) + ")")
+      ->check(CLI::Range(0.0, 1.0));
   check->add_option("--names", cli.names,
                     "Group names: dfnkit (fracture_<i>, fracture_<i>_boundary, intersection_<i>_<j>) or dfnmesh "
                     "(Fracture<i>, BCfrac<i>, fracIntersection_<i>_<j>); default dfnkit")
@@ -90,6 +99,8 @@ int run_check(const CheckCommandLine& cli) {
     o.fractures = &fractures;
   }
   if (cli.tol_angle >= 0) o.tol_angle = cli.tol_angle;
+  if (cli.min_gamma >= 0) o.min_gamma = cli.min_gamma;
+  if (!cli.limit.empty()) o.limit = dfn::parse_fracture_limit(cli.limit);
   if (cli.tol_dist >= 0) {
     o.tol_dist = cli.tol_dist;
     tol_source = "--tol-dist";

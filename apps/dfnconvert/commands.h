@@ -23,8 +23,9 @@ int run_convert(const ConvertCommandLine& cli);
 
 // --- check --------------------------------------------------------------------------------
 struct CheckCommandLine {
-  std::string mesh, fractures, coarse, names = "dfnkit";
+  std::string mesh, fractures, coarse, names = "dfnkit", limit;
   double tol_dist = -1, tol_angle = -1;  ///< -1: not given
+  double min_gamma = -1;                 ///< -1: not given
   bool two_scale = false, renumber = false;
 };
 CLI::App* add_check_command(CLI::App& app, CheckCommandLine& cli);

@@ -1,6 +1,7 @@
 // dfnconvert mesh: thesis Algorithm 3.7.1 on a coarse mesh (a file, a box, or the thesis
 // configuration's) and a fracture list (a file, or the configuration's); the configuration's
 // values first, then the command line's.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -56,8 +57,9 @@ CLI::App* add_mesh_command(CLI::App& app, MeshCommandLine& cli) {
       ->capture_default_str();
   mesh->add_flag("--renumber-duplicates", cli.renumber,
                  "Give repeated fracture indices the smallest unused index (with a warning) instead of failing");
-  mesh->add_flag("--allow-empty-fractures", cli.allow_empty,
-                 "Write the mesh even when a fracture ends with no surface (a warning instead of exit 1)");
+  mesh->add_flag("--allow-partial-fractures,--allow-empty-fractures", cli.allow_empty,
+                 "Write the mesh even when a fracture ends with no surface or a partial one (less area than its "
+                 "polygon inside the domain, or sub-polygons left out): a warning instead of exit 1");
   mesh->add_flag("--quality", cli.quality, "Quality refinement inside polyhedra (TetGen -q, interior points only)");
   mesh->add_option("-o,--output", cli.out, "Output mesh (.msh, .vtu, .exo; default: CONFIG with .msh)");
   mesh->add_option("--format", cli.format, "Output format: msh22, msh41, vtu or exo (default: from the extension)")
@@ -180,14 +182,16 @@ void write_stats(const std::string& path, const dfn::mesher::TwoScaleStats& stat
 }
 
 void print_summary(const std::string& out_path, const CoarseInput& coarse, const dfn::io::FractureList& fractures,
-                   const dfn::mesher::TwoScaleStats& st, const std::vector<dfn::mesher::EmptyFracture>& empty) {
+                   const dfn::mesher::TwoScaleStats& st, const std::vector<dfn::mesher::EmptyFracture>& incomplete) {
   for (const auto& w : fractures.warnings) std::cerr << "dfnconvert: warning: " << w << '\n';
   for (const auto& w : coarse.warnings) std::cerr << "dfnconvert: warning: " << w << '\n';
   for (const auto& w : st.warnings) std::cerr << "dfnconvert: warning: " << w << '\n';
-  for (const auto& e : empty) std::cerr << "dfnconvert: warning: " << e.message << '\n';
+  for (const auto& e : incomplete) std::cerr << "dfnconvert: warning: " << e.message << '\n';
+  const auto partial = std::size_t(std::count_if(incomplete.begin(), incomplete.end(), [](const auto& e) { return e.partial; }));
+  const std::size_t dropped = incomplete.size() - partial;
   std::cerr << "dfnconvert: " << out_path << ": " << st.tetrahedra << " tetrahedra in " << st.coarse_elements
             << " coarse elements (" << coarse.name << "), " << fractures.fractures.size() << " fractures ("
-            << fractures.fractures.size() - empty.size() << " meshed, " << empty.size() << " dropped), "
+            << fractures.fractures.size() - dropped << " meshed, " << partial << " partial, " << dropped << " dropped), "
             << st.fracture_triangles << " fracture triangles, " << st.intersection_edges
             << " intersection edges; gamma min " << st.gamma_min << " mean " << st.gamma_mean << '\n';
 }
@@ -215,13 +219,15 @@ int run_mesh(const MeshCommandLine& cli) {
   const double seconds_read = seconds_since(t_read);
   const dfn::mesher::TwoScaleResult result = dfn::mesher::build_two_scale_mesh(coarse.mesh, fractures, parameters);
   if (tty) std::fprintf(stderr, "\r\033[K");
-  // A fracture the user gave that ended with no surface fails the run, before anything is
-  // written, unless --allow-empty-fractures.
-  const std::vector<dfn::mesher::EmptyFracture> empty = dfn::mesher::empty_fractures(fractures, result.stats);
-  if (!empty.empty() && !cli.allow_empty) {
-    for (const auto& e : empty) std::cerr << "dfnconvert: " << e.message << '\n';
-    std::cerr << "dfnconvert: " << empty.size() << " of " << fractures.fractures.size()
-              << " fractures have no surface; nothing written (--allow-empty-fractures writes the mesh anyway)\n";
+  // A fracture the user gave that ended with no surface or a partial one fails the run,
+  // before anything is written, unless --allow-partial-fractures (or -empty-).
+  const std::vector<dfn::mesher::EmptyFracture> incomplete = dfn::mesher::incomplete_fractures(fractures, result.stats);
+  if (!incomplete.empty() && !cli.allow_empty) {
+    for (const auto& e : incomplete) std::cerr << "dfnconvert: " << e.message << '\n';
+    const auto partial = std::count_if(incomplete.begin(), incomplete.end(), [](const auto& e) { return e.partial; });
+    std::cerr << "dfnconvert: " << incomplete.size() - std::size_t(partial) << " of " << fractures.fractures.size()
+              << " fractures have no surface and " << partial
+              << " a partial one; nothing written (--allow-partial-fractures writes the mesh anyway)\n";
     return kBadInput;
   }
   const auto t_write = Clock::now();
@@ -231,7 +237,7 @@ int run_mesh(const MeshCommandLine& cli) {
     dfn::io::write_mesh(result.mesh, out_path, wo);
   }
   const double seconds_write = seconds_since(t_write);
-  print_summary(out_path, coarse, fractures, result.stats, empty);
+  print_summary(out_path, coarse, fractures, result.stats, incomplete);
   if (!cli.stats.empty()) write_stats(cli.stats, result.stats, seconds_read, seconds_write);
   return kOk;
 }

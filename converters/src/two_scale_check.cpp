@@ -9,7 +9,7 @@ namespace dfn::io {
 
 bool FractureSurfaceReport::ok() const {
   return non_triangles == 0 && not_tet_faces == 0 && duplicate_triangles == 0 && nonmanifold_edges == 0 &&
-         vertices_beyond_tol == 0 && boundary_non_lines == 0 && boundary_duplicates == 0 &&
+         vertices_beyond_tol == 0 && !partial && hole_rim_edges == 0 && boundary_non_lines == 0 && boundary_duplicates == 0 &&
          boundary_missing == 0 && boundary_extra == 0 && boundary_not_tet_edges == 0;
 }
 
@@ -23,7 +23,7 @@ bool TwoScaleCheckReport::ok() const {
     if (!f.ok()) return false;
   for (const auto& x : intersections)
     if (!x.ok()) return false;
-  return non_tetrahedra == 0 && inverted_tetrahedra == 0 && unknown_coarse_id == 0 && overshared_faces == 0 &&
+  return non_tetrahedra == 0 && inverted_tetrahedra == 0 && degenerate_tetrahedra == 0 && missing_intersections == 0 && unknown_coarse_id == 0 && overshared_faces == 0 &&
          open_boundary_edges == 0 && misoriented_boundary_edges == 0 && folded_boundary_edges == 0 &&
          coarse_nonconvex_elements == 0 && coarse_id_out_of_range == 0 && empty_coarse_elements == 0 &&
          vertices_outside_coarse == 0 && boundary_faces_off_coarse_boundary == 0 && volume_mismatches == 0 &&
@@ -100,7 +100,40 @@ TwoScaleCheckReport check_two_scale_mesh(const Mesh& fine, const TwoScaleCheckOp
   check_group_edges_are_tet_edges(d, fe, out);
   check_skeleton_and_domain_boundary(d, out);
   check_against_fracture_list(d, fe, out);
+
+  // (i) to (k) fidelity and quality.
+  check_fracture_fidelity(d, fe, out);
+  check_contacts(d, fe, out);
+  check_quality(d, out);
   return r;
+}
+
+namespace {
+
+// "min 0.0123 mean 0.61 (12 tets), < 0.1: 3" and the histogram's non-empty bins.
+std::string quality_line(const char* name, const kernel::QualityHistogram& h) {
+  using detail::num;
+  std::string s = std::string("  ") + name + ": " + std::to_string(h.count()) + " tetrahedra";
+  if (h.count() == 0) return s + "\n";
+  s += ", min " + num(h.min()) + ", mean " + num(h.mean()) + ", below 0.1: " + std::to_string(h.bin(0) + h.bin(1));
+  if (h.negative()) s += ", negative: " + std::to_string(h.negative());
+  s += "; histogram (bins of 0.05):";
+  for (int k = 0; k < kernel::QualityHistogram::bin_count; ++k) s += " " + std::to_string(h.bin(k));
+  return s + "\n";
+}
+
+}  // namespace
+
+std::string format_quality(const TwoScaleCheckReport& r) {
+  std::string s = "quality: " + std::to_string(r.degenerate_tetrahedra) + " near-degenerate tetrahedra (gamma below " +
+                  detail::num(r.min_gamma) + ")\n";
+  s += quality_line("gamma", r.gamma);
+  s += quality_line("gamma at fractures", r.gamma_at_fractures);
+  s += quality_line("gamma elsewhere", r.gamma_elsewhere);
+  s += quality_line("SICN", r.sicn);
+  s += quality_line("SICN at fractures", r.sicn_at_fractures);
+  s += quality_line("SICN elsewhere", r.sicn_elsewhere);
+  return s;
 }
 
 std::string format_report(const TwoScaleCheckReport& r) {
@@ -140,6 +173,12 @@ std::string format_report(const TwoScaleCheckReport& r) {
       << " within that allowance)";
     s << "; " << f.not_tet_faces << " not tet faces, " << f.duplicate_triangles << " duplicated, "
       << f.nonmanifold_edges << " non-manifold edges\n";
+    if (f.area_checked)
+      s << "  area: " << num(f.surface_area) << " of " << num(f.allowed_area) << " inside the domain (ratio "
+        << num(f.area_ratio) << ", limit " << f.limit << ", deficit bound " << num(f.area_deficit_bound) << ")"
+        << (f.partial ? " PARTIAL" : "") << "; " << f.hole_rim_edges << " hole rim edges\n";
+    else if (!f.limit.empty())
+      s << "  area: " << num(f.surface_area) << " (limit " << f.limit << ": not compared)\n";
     s << "  boundary: " << f.surface_boundary_edges << " surface boundary edges, "
       << (f.has_boundary_group ? std::to_string(f.boundary_group_edges) + " in the group" : std::string("no group"))
       << ", " << f.boundary_missing << " missing, " << f.boundary_extra << " extra, " << f.boundary_not_tet_edges
@@ -159,6 +198,10 @@ std::string format_report(const TwoScaleCheckReport& r) {
     for (int i : r.groups_not_in_list) s << ' ' << i;
     s << "\n";
   }
+  if (r.fractures_checked)
+    s << "contacts: " << r.contacts << " pairs in contact along a segment inside the domain, " << r.missing_intersections
+      << " without an intersection group\n";
+  s << format_quality(r);
   if (r.misnamed_groups) s << "misnamed groups: " << r.misnamed_groups << "\n";
   for (const auto& n : r.notes) s << "note: " << n << "\n";
   for (const auto& p : r.problems) s << "problem: " << p << "\n";

@@ -22,6 +22,7 @@
 #include "dfnkit/mesh/cell_type.h"
 #include "dfnkit/mesh/group_names.h"
 #include "dfnkit/mesh/mesh.h"
+#include "dfnkit/mesh/polygon_area_in_mesh.h"
 
 namespace dfn::io::detail {
 
@@ -125,6 +126,9 @@ struct CheckData {
   FaceIndex faces;
   std::optional<CoarseCells> coarse;  // when options.coarse
   Groups groups;
+  /// The domain, for areas, lengths and containment: the coarse mesh's cells when given,
+  /// else the fine tetrahedra (built by check_fracture_fidelity).
+  std::optional<DomainIndex> domain;
 
   const Point3& P(i64 i) const { return fine.nodes[std::size_t(i)]; }
   const i64* tet(std::size_t t) const { return fine.cell(std::size_t(tets[t])); }
@@ -192,5 +196,21 @@ void check_group_edges_are_tet_edges(const CheckData& d, const FractureEdges& fe
 void check_skeleton_and_domain_boundary(const CheckData& d, Report& out);
 /// (h) the surface groups against the fracture list.
 void check_against_fracture_list(const CheckData& d, const FractureEdges& fe, Report& out);
+
+// two_scale_check_fidelity.cpp: the surfaces against the polygons.
+/// (i) recovered and extended fractures: area against the polygon inside the domain, and
+/// boundary edges inside the polygon away from its edges and the domain boundary (holes).
+void check_fracture_fidelity(CheckData& d, const FractureEdges& fe, Report& out);
+/// (j) every listed pair of recovered or extended fractures in contact within tol_dist
+/// along a segment in the domain has an intersection group.
+void check_contacts(const CheckData& d, const FractureEdges& fe, Report& out);
+
+// two_scale_check_quality.cpp
+/// (k) near-degenerate tetrahedra (gamma below min_gamma), and the quality histograms.
+void check_quality(const CheckData& d, Report& out);
+
+/// The farthest the mesher's snapping may move a point off its place, as the check allows
+/// it: tol_dist + 2 tan(tol_angle) x `edge` (a rib length, or the longest edge near it).
+double snap_allowance(const TwoScaleCheckOptions& options, double edge);
 
 }  // namespace dfn::io::detail

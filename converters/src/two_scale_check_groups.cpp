@@ -285,6 +285,13 @@ FractureEdges check_fracture_surfaces(const CheckData& d, Report& out) {
     SurfaceTopology s = surface_topology(d, tris, fr, out);
     fr.surface_boundary_edges = s.boundary.size();
     fr.vertices = s.vertices.size();
+    for (std::size_t t = 0; t < tris.size(); ++t)
+      if (t == 0 || tris[t].first != tris[t - 1].first) {
+        const auto& q = tris[t].first;
+        fr.surface_area += dfn::kernel::norm_inexact(dfn::kernel::cross_inexact(
+                               dfn::kernel::sub_inexact(d.P(q[1]), d.P(q[0])), dfn::kernel::sub_inexact(d.P(q[2]), d.P(q[0])))) /
+                           2;
+      }
     if (const auto it = listed.find(index); it != listed.end())
       check_plane_distances(d, *it->second, tris, s.vertices, snap, fr, out);
     fe.surface_of.emplace(index, out.r.fractures.size());

@@ -91,6 +91,25 @@ double tetrahedron_gamma_lo(const Point3& a, const Point3& b, const Point3& c,
   return clamp_quality(12 * sqrt3 * v6 / (s * std::sqrt(s)));
 }
 
+double tetrahedron_sicn_gmsh(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+  std::array<Point3, 3> e{sub_inexact(b, a), sub_inexact(c, a), sub_inexact(d, a)};
+  if (!normalise(e)) return 0;
+  // J = E W^-1, W the regular tetrahedron's edges from its first vertex, (1, 0, 0),
+  // (1/2, sqrt(3)/2, 0), (1/2, sqrt(3)/6, sqrt(2/3)): its columns, from E's columns by back
+  // substitution through the triangular W.
+  const Point3 j0 = e[0];
+  const Point3 j1 = {(e[1].x - 0.5 * j0.x) * (2 / sqrt3), (e[1].y - 0.5 * j0.y) * (2 / sqrt3),
+                     (e[1].z - 0.5 * j0.z) * (2 / sqrt3)};
+  const double k = std::sqrt(1.5);  // 1 / sqrt(2/3)
+  const Point3 j2 = {(e[2].x - 0.5 * j0.x - (sqrt3 / 6) * j1.x) * k, (e[2].y - 0.5 * j0.y - (sqrt3 / 6) * j1.y) * k,
+                     (e[2].z - 0.5 * j0.z - (sqrt3 / 6) * j1.z) * k};
+  const double det = det_inexact(j0, j1, j2);
+  if (det == 0 || !std::isfinite(det)) return 0;
+  const double frob2 = dot_inexact(j0, j0) + dot_inexact(j1, j1) + dot_inexact(j2, j2);
+  const double q = std::clamp(3 * std::cbrt(det * det) / frob2, 0.0, 1.0);
+  return det > 0 ? q : -q;
+}
+
 double tetrahedron_volume_inexact(const Point3& a, const Point3& b, const Point3& c,
                                   const Point3& d) {
   return det_inexact(sub_inexact(b, a), sub_inexact(c, a), sub_inexact(d, a)) / 6;
@@ -116,9 +135,20 @@ void QualityHistogram::add(double value) {
   sum_ += value;
 }
 
+void QualityHistogram::add_signed(double value) {
+  DFN_PRECONDITION(value >= -1 && value <= 1, "a signed quality value lies in [-1, 1]");
+  ++bins_[static_cast<std::size_t>(bin_of(value))];
+  ++count_;
+  negative_ += value < 0;
+  min_ = std::min(min_, value);
+  max_ = std::max(max_, value);
+  sum_ += value;
+}
+
 void QualityHistogram::merge(const QualityHistogram& other) {
   for (std::size_t k = 0; k < bins_.size(); ++k) bins_[k] += other.bins_[k];
   count_ += other.count_;
+  negative_ += other.negative_;
   min_ = std::min(min_, other.min_);
   max_ = std::max(max_, other.max_);
   sum_ += other.sum_;

@@ -7,10 +7,24 @@ namespace dfn::mesher {
 
 QualityReport measure_quality(const TwoScaleState& state) {
   const auto& nodes = state.mesh.nodes;
+  std::vector<char> on_fracture(nodes.size(), 0);
+  for (const FractureSurface& s : state.surfaces)
+    for (const Tri& t : s.triangles)
+      for (Index v : t) on_fracture[std::size_t(v)] = 1;
   kernel::QualityHistogram hist;
-  for (const auto& t : state.tets)
-    hist.add(kernel::tetrahedron_gamma_gmsh(nodes[t[0]], nodes[t[1]], nodes[t[2]], nodes[t[3]]));
   QualityReport report;
+  for (const auto& t : state.tets) {
+    const auto& a = nodes[t[0]];
+    const auto& b = nodes[t[1]];
+    const auto& c = nodes[t[2]];
+    const auto& d = nodes[t[3]];
+    const double gamma = kernel::tetrahedron_gamma_gmsh(a, b, c, d), sicn = kernel::tetrahedron_sicn_gmsh(a, b, c, d);
+    hist.add(gamma);
+    report.sicn.add_signed(sicn);
+    const bool touches = on_fracture[t[0]] || on_fracture[t[1]] || on_fracture[t[2]] || on_fracture[t[3]];
+    (touches ? report.gamma_at_fractures : report.gamma_elsewhere).add(gamma);
+    (touches ? report.sicn_at_fractures : report.sicn_elsewhere).add_signed(sicn);
+  }
   report.gamma_min = hist.min();
   report.gamma_mean = hist.mean();
   for (int k = 0; k < 20; ++k) report.gamma_histogram[k] = hist.bin(k);
@@ -50,14 +64,28 @@ Json to_json(const OutputReport& r) {
           {"domain_boundary_triangles", r.domain_boundary_triangles}};
 }
 
+Json to_json(const kernel::QualityHistogram& h) {
+  return {{"count", h.count()}, {"min", h.min()}, {"mean", h.mean()}, {"histogram", h.bins()}};
+}
+
+// "quality": gamma of all tetrahedra first (as before), then each measure split by where.
 Json to_json(const QualityReport& r) {
+  Json sicn = to_json(r.sicn);
+  sicn["negative"] = r.sicn.negative();
   return {{"measure", "gamma (Gmsh)"},
           {"min", r.gamma_min},
           {"mean", r.gamma_mean},
           {"bin_width", kernel::QualityHistogram::bin_width},
-          {"histogram", r.gamma_histogram}};
+          {"histogram", r.gamma_histogram},
+          {"gamma_at_fractures", to_json(r.gamma_at_fractures)},
+          {"gamma_elsewhere", to_json(r.gamma_elsewhere)},
+          {"sicn", sicn},
+          {"sicn_at_fractures", to_json(r.sicn_at_fractures)},
+          {"sicn_elsewhere", to_json(r.sicn_elsewhere)}};
 }
 
+// One fracture: its insertion's counts, then its fidelity. Counters added to
+// InsertionCounts go in this list, in its order.
 Json to_json(const FractureStats& f) {
   return {{"index", f.index},
           {"limit", f.limit},
@@ -77,7 +105,13 @@ Json to_json(const FractureStats& f) {
           {"retried_polyhedra", f.retried_polyhedra},
           {"retried_for_angle", f.retried_for_angle},
           {"surface_triangles", f.surface_triangles},
-          {"boundary_edges", f.boundary_edges}};
+          {"boundary_edges", f.boundary_edges},
+          {"skipped_sub_polygons", f.skipped_sub_polygons},
+          {"surface_area", f.surface_area},
+          {"allowed_area", f.allowed_area},
+          {"area_ratio", f.area_ratio},
+          {"area_deficit_bound", f.area_deficit_bound},
+          {"max_plane_distance", f.max_plane_distance}};
 }
 
 Json to_json(const IntersectionStats& x) {

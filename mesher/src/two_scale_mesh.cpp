@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 
 #include "dfnkit/kernel/error.h"
 #include "two_scale_steps.h"
@@ -110,7 +111,11 @@ TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list
   report_progress(parameters, "skeleton");
   put(st, build_skeleton(coarse, state));
   st.seconds_skeleton = clock.lap();
-  put(st, insert_fractures(list, state, parameters));
+  {
+    InsertionReport inserted = insert_fractures(list, state, parameters);
+    measure_fracture_areas(coarse, state, parameters, inserted);
+    put(st, std::move(inserted));
+  }
   st.seconds_fractures = clock.lap();
   report_progress(parameters, "intersections");
   put(st, find_intersections(state, parameters));
@@ -156,22 +161,55 @@ std::string why_empty(const FractureStats& fs) {
 
 }  // namespace
 
-std::vector<EmptyFracture> empty_fractures(const FractureList& fractures, const TwoScaleStats& stats) {
+namespace {
+
+// "fracture 3 (case3.csv:5, limit truncated)": the fracture, where it came from, its limit.
+std::string fracture_name(const FractureList& fractures, std::size_t k, const FractureStats& fs) {
+  std::string where;
+  if (k < fractures.fractures.size() && !fractures.fractures[k].file.empty()) {
+    const FractureSpec& spec = fractures.fractures[k];
+    where = spec.file;
+    if (spec.line > 0) where.append(":").append(std::to_string(spec.line));
+    where.append(", ");
+  }
+  return "fracture " + std::to_string(fs.index) + " (" + where + "limit " + fs.limit + ")";
+}
+
+// Why a fracture with a surface is partial; empty when it is not.
+std::string why_partial(const FractureStats& fs) {
+  std::string why;
+  if (fs.limit != to_string(FractureLimit::Truncated) && fs.allowed_area - fs.surface_area > fs.area_deficit_bound) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "area %.6g of %.6g allowed (ratio %.4g, below by more than the snapping bound %.3g)",
+                  fs.surface_area, fs.allowed_area, fs.area_ratio, fs.area_deficit_bound);
+    why = buf;
+  }
+  if (fs.skipped_sub_polygons > 0) {
+    if (!why.empty()) why.append("; ");
+    why.append(std::to_string(fs.skipped_sub_polygons)).append(" sub-polygons left out (holes)");
+  }
+  return why;
+}
+
+}  // namespace
+
+std::vector<EmptyFracture> incomplete_fractures(const FractureList& fractures, const TwoScaleStats& stats) {
   std::vector<EmptyFracture> out;
   for (std::size_t k = 0; k < stats.fractures.size(); ++k) {
     const FractureStats& fs = stats.fractures[k];
-    if (fs.surface_triangles > 0) continue;
-    std::string where;
-    if (k < fractures.fractures.size() && !fractures.fractures[k].file.empty()) {
-      const FractureSpec& spec = fractures.fractures[k];
-      where = spec.file;
-      if (spec.line > 0) where.append(":").append(std::to_string(spec.line));
-      where.append(", ");
+    if (fs.surface_triangles == 0) {
+      out.push_back({k, fs.index, false, fracture_name(fractures, k, fs) + " has no surface: " + why_empty(fs)});
+      continue;
     }
-    std::string message = "fracture " + std::to_string(fs.index) + " (";
-    message.append(where).append("limit ").append(fs.limit).append(") has no surface: ").append(why_empty(fs));
-    out.push_back({k, fs.index, std::move(message)});
+    const std::string why = why_partial(fs);
+    if (!why.empty()) out.push_back({k, fs.index, true, fracture_name(fractures, k, fs) + " is partial: " + why});
   }
+  return out;
+}
+
+std::vector<EmptyFracture> empty_fractures(const FractureList& fractures, const TwoScaleStats& stats) {
+  std::vector<EmptyFracture> out = incomplete_fractures(fractures, stats);
+  std::erase_if(out, [](const EmptyFracture& e) { return e.partial; });
   return out;
 }
 

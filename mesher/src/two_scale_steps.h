@@ -75,6 +75,14 @@ SkeletonReport build_skeleton(const Mesh& coarse, TwoScaleState& state);
 /// order (insert_fracture), then every fracture's final surface as triangles.
 InsertionReport insert_fractures(const FractureList& list, TwoScaleState& state, const Parameters& parameters);
 
+/// After insert_fractures: each fracture's surface area, the area its limit allows (its
+/// polygon inside `coarse`'s domain, for recovered and extended), the deficit snapping
+/// explains, and the largest distance of its vertices to its plane, into report.fractures.
+void measure_fracture_areas(const Mesh& coarse, const TwoScaleState& state, const Parameters& parameters,
+                            InsertionReport& report);
+/// The farthest a snap moves a point: max(tol_dist, tan(tol_angle) x rib_length).
+double largest_snap_distance(const Parameters& parameters, double rib_length);
+
 /// Thesis 3.5: every pair of fractures in contact within tol_dist (find_polygon_contact),
 /// and for each a shortest path (Boost.Graph Dijkstra) over the edges both surfaces share,
 /// between the nodes nearest to the contact segment's ends.

@@ -32,11 +32,13 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "dfnkit/io/fracture_list.h"
 #include "dfnkit/io/mesh.h"
+#include "dfnkit/kernel/quality.h"
 #include "dfnkit/mesh/group_names.h"
 #include "dfnkit/mesh/tolerances.h"
 
@@ -53,6 +55,11 @@ constexpr double kDefaultCheckTolDist = dfn::kDefaultTolDist;
 /// Largest accepted relative difference between a coarse element's volume and the sum of
 /// its fine elements' volumes (a rounding allowance: both are rounded sums).
 constexpr double kVolumeRelativeTolerance = 1e-9;
+
+/// Default of TwoScaleCheckOptions::min_gamma: a tetrahedron whose gamma (Gmsh's, thesis eq.
+/// 2.3.6) is below it is near-degenerate. Flat and zero-volume tetrahedra that rounding
+/// leaves positive have gamma about 1e-15; thin but usable ones down to about 1e-4.
+constexpr double kDefaultCheckMinGamma = 1e-6;
 
 /// What to check the fine mesh against. Pointers are not owned and may be null.
 struct TwoScaleCheckOptions {
@@ -71,6 +78,12 @@ struct TwoScaleCheckOptions {
   double tol_angle = dfn::kDefaultTolAngle;
   /// The naming scheme of the groups.
   GroupNames names = GroupNames::Dfnkit;
+  /// Tetrahedra with gamma (kernel::tetrahedron_gamma_gmsh) below this are errors. >= 0.
+  double min_gamma = kDefaultCheckMinGamma;
+  /// The limit every fracture was meshed with (`dfnconvert mesh --limit`); unset: each
+  /// fracture's own (FractureSpec::limit). Decides which fractures get the area and hole-rim
+  /// clauses (recovered and extended; not truncated).
+  std::optional<FractureLimit> limit;
   /// Problem lines kept per kind of problem (each count stays exact).
   std::size_t max_messages_per_kind = 5;
 };
@@ -100,6 +113,15 @@ struct FractureSurfaceReport {
   std::size_t boundary_missing = 0;        ///< surface boundary edges not in the group
   std::size_t boundary_extra = 0;          ///< group edges that are no surface boundary edge
   std::size_t boundary_not_tet_edges = 0;  ///< group edges that are no edge of the tetrahedra
+  // Fidelity, for fractures of the list (docs/dfnconvert.md, "check clauses").
+  std::string limit;                   ///< the limit it was checked with ("" when not listed)
+  bool area_checked = false;           ///< recovered or extended: the area clauses ran
+  double surface_area = 0;             ///< sum of its triangles' areas
+  double allowed_area = 0;             ///< its polygon inside the domain
+  double area_ratio = 1;               ///< surface_area / allowed_area (1 when that is 0)
+  double area_deficit_bound = 0;       ///< the largest deficit snapping explains
+  bool partial = false;                ///< surface_area below allowed_area by more (an error)
+  std::size_t hole_rim_edges = 0;      ///< boundary edges inside the polygon, away from its edges (errors)
   /// True when none of the counts above is an error (a missing boundary group counts its
   /// surface's boundary edges as missing).
   bool ok() const;
@@ -129,6 +151,8 @@ struct IntersectionReport {
 struct TwoScaleCheckReport {
   // (a) cells
   std::size_t tetrahedra = 0;             ///< 3D cells that are tetrahedra
+  std::size_t degenerate_tetrahedra = 0;  ///< positive, but gamma below min_gamma (errors)
+  double min_gamma = 0;                   ///< the threshold used
   std::size_t non_tetrahedra = 0;         ///< other 3D cells (errors)
   std::size_t inverted_tetrahedra = 0;    ///< exact orientation <= 0
   std::size_t unknown_coarse_id = 0;      ///< tetrahedra without a coarse id
@@ -170,6 +194,11 @@ struct TwoScaleCheckReport {
   // (f)
   std::vector<IntersectionReport> intersections;
   std::size_t intersections_with_missing_fracture = 0;  ///< intersection_<i>_<j> without fracture_<i> or _<j>
+  std::size_t contacts = 0;               ///< listed pairs in contact within tol_dist, along a segment in the domain
+  std::size_t missing_intersections = 0;  ///< of those, pairs without an intersection group (errors)
+  // Quality: gamma (kernel::tetrahedron_gamma_gmsh) and Gmsh's SICN (tetrahedron_sicn_gmsh)
+  // of all tetrahedra, and split into those with a vertex on a fracture surface and the rest.
+  kernel::QualityHistogram gamma, gamma_at_fractures, gamma_elsewhere, sicn, sicn_at_fractures, sicn_elsewhere;
   // (g) skeleton and domain boundary
   bool has_skeleton_group = false;
   std::size_t skeleton_expected = 0;      ///< faces between tetrahedra of different coarse ids
@@ -204,5 +233,9 @@ TwoScaleCheckReport check_two_scale_mesh(const Mesh& fine, const TwoScaleCheckOp
 /// The report as human-readable lines, ending with "two-scale check: ok" or
 /// "two-scale check: FAILED".
 std::string format_report(const TwoScaleCheckReport& report);
+
+/// The quality section of format_report: near-degenerate tetrahedra, then gamma and SICN
+/// (count, min, mean, tetrahedra below 0.1, histogram), all and split by where.
+std::string format_quality(const TwoScaleCheckReport& report);
 
 }  // namespace dfn::io

@@ -42,6 +42,14 @@ double tetrahedron_gamma_gmsh(const Point3& a, const Point3& b, const Point3& c,
 double tetrahedron_gamma_lo(const Point3& a, const Point3& b, const Point3& c,
                             const Point3& d);
 
+/// Gmsh's signed inverse condition number (SICN, `minSICN`) of a linear tetrahedron: with J
+/// the Jacobian of the affine map from the regular tetrahedron of unit edges onto (a, b, c,
+/// d) (Gmsh's "ideal" element), SICN = 3 det(J)^(2/3) / |J|_F^2, negative when the
+/// tetrahedron is inverted (orient3d(a, b, c, d) < 0). It is constant over a linear element,
+/// 1 for the regular tetrahedron, and tends to 0 as the element flattens (it is the mean
+/// ratio). Returns a value in [-1, 1]; 0 when degenerate (the sign is the rounded volume's).
+double tetrahedron_sicn_gmsh(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
+
 /// Signed volume det(b - a, c - a, d - a) / 6, rounded: positive when orient3d(a, b, c, d) is
 /// (up to rounding, which can give the wrong sign or 0 on nearly flat tetrahedra; decide
 /// orientation with tetrahedron_orientation). For measures and reports only.
@@ -74,6 +82,11 @@ class QualityHistogram {
 
   /// Counts one value. Precondition (DFN_PRECONDITION): 0 <= value <= 1 (so not NaN).
   void add(double value);
+  /// Counts one value of a signed measure in [-1, 1] (SICN): a negative value is counted
+  /// (and enters the minimum and mean) but falls in the first bin, and in negative().
+  void add_signed(double value);
+  /// Values counted by add_signed below 0.
+  std::size_t negative() const { return negative_; }
   /// Adds every value counted by `other`.
   void merge(const QualityHistogram& other);
 
@@ -93,6 +106,7 @@ class QualityHistogram {
  private:
   std::array<std::size_t, bin_count> bins_{};
   std::size_t count_ = 0;
+  std::size_t negative_ = 0;
   double min_ = std::numeric_limits<double>::infinity();
   double max_ = -std::numeric_limits<double>::infinity();
   double sum_ = 0;

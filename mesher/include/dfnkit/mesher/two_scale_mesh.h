@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "dfnkit/kernel/quality.h"
 #include "dfnkit/mesh/fracture_spec.h"
 #include "dfnkit/mesh/mesh.h"
 #include "dfnkit/mesher/fracture_insertion.h"
@@ -36,6 +37,15 @@ struct FractureStats : InsertionCounts {
   double seconds = 0;
   std::size_t surface_triangles = 0, boundary_edges = 0;  ///< of the final surface
   std::vector<std::string> warnings;  ///< the insertion's warnings about this fracture
+  // Fidelity (measure_fracture_areas, fracture_areas.cpp; docs/mesher.md, "partial fractures").
+  double surface_area = 0;   ///< sum of the final surface's triangle areas
+  /// The polygon's area inside the domain (DomainIndex::polygon_area): what the recovered
+  /// limit should give and the extended one at least; not compared for truncated.
+  double allowed_area = 0;
+  double area_ratio = 1;     ///< surface_area / allowed_area (1 when allowed_area is 0)
+  /// Largest deficit snapping explains: perimeter x s + pi s^2 (s: largest snap distance).
+  double area_deficit_bound = 0;
+  double max_plane_distance = 0;  ///< largest distance of a surface vertex to the plane
 };
 
 /// A pair of fractures and how their contact was decided (exactly, then within TolDist).
@@ -76,10 +86,13 @@ struct OutputReport {
               skeleton_triangles = 0, domain_boundary_triangles = 0;
 };
 
-/// measure_quality: Gmsh's gamma of the tetrahedra.
+/// measure_quality: Gmsh's gamma (thesis eq. 2.3.6) and SICN of the tetrahedra.
 struct QualityReport {
-  double gamma_min = 0, gamma_mean = 0;
+  double gamma_min = 0, gamma_mean = 0;  ///< of all tetrahedra
   std::array<std::size_t, 20> gamma_histogram{};  ///< bins of 0.05
+  /// The same split by where: tetrahedra with a vertex on a fracture surface, and the rest;
+  /// and Gmsh's SICN (kernel::tetrahedron_sicn_gmsh), all and split likewise.
+  kernel::QualityHistogram gamma_at_fractures, gamma_elsewhere, sicn, sicn_at_fractures, sicn_elsewhere;
 };
 
 /// The steps' reports (as bases, so that their fields read stats.untouched_elements), the
@@ -103,10 +116,12 @@ struct TwoScaleResult {
 TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& fractures,
                                     const Parameters& parameters = {});
 
-/// A fracture that ended with no surface (FractureStats::surface_triangles == 0).
+/// A fracture that ended with no surface (FractureStats::surface_triangles == 0), or, from
+/// incomplete_fractures, with only part of it (`partial`).
 struct EmptyFracture {
   std::size_t position = 0;  ///< in the fracture list
   int index = 0;             ///< the user's index
+  bool partial = false;      ///< it has a surface, but a partial one
   /// One line: "fracture 3 (case3.csv:5, limit truncated) has no surface: WHY", WHY being the
   /// mesher's warnings about it, else what its counts show ("crosses no coarse cell",
   /// "truncated: no coarse cell is covered", ...).
@@ -118,6 +133,13 @@ struct EmptyFracture {
 /// user gave: `dfnconvert mesh` fails on them unless told --allow-empty-fractures (then they
 /// are warnings). Partial surfaces are not looked for.
 std::vector<EmptyFracture> empty_fractures(const FractureList& fractures, const TwoScaleStats& stats);
+
+/// The empty fractures (as empty_fractures) and the partial ones, in list order. A fracture
+/// is partial when sub-polygons were left out (skipped_sub_polygons > 0), or, for the
+/// recovered and extended limits, when its surface_area is below allowed_area by more than
+/// area_deficit_bound. Its message: "fracture 3 (case3.csv:5, limit recovered) is partial:
+/// area 0.71 of 0.98 allowed (ratio 0.72, bound 0.01); 2 sub-polygons left out".
+std::vector<EmptyFracture> incomplete_fractures(const FractureList& fractures, const TwoScaleStats& stats);
 
 /// The stats as JSON text: stats_json (stats_json.h) as `--stats FILE.json` holds it,
 /// without dfnconvert's read and write times.
