@@ -180,3 +180,28 @@ TEST_CASE("polygon_area_in_mesh: property: the area inside is at most the polygo
     if (inside) RC_ASSERT(std::fabs(in - full) <= 1e-9 * full);
   });
 }
+
+TEST_CASE("polygon_in_tetrahedron: tetrahedra on a face within rounding of the plane count that face once") {
+  // A tilted plane and a triangle of points rounded onto it (as fracture faces of a fine mesh
+  // are), with a tetrahedron on each side: the two sections together are that triangle.
+  const FracturePolygon big({{-3, -3, -0.7}, {4, -2, 0.9}, {1, 5, 1.3}});
+  const Point3 n = big.normal_inexact();
+  const Point3 o = big.plane().a();
+  const auto onto = [&](double x, double y) {  // the plane's point above (x, y), rounded
+    const double z = o.z - (n.x * (x - o.x) + n.y * (y - o.y)) / n.z;
+    return Point3{x, y, z};
+  };
+  const Point3 a = onto(0.1, 0.2), b = onto(0.7, 0.3), c = onto(0.3, 0.9);
+  const Point3 up{0.4, 0.4, 3}, down{0.4, 0.4, -3};
+  const double face = kernel::norm_inexact(kernel::cross_inexact(kernel::sub_inexact(b, a), kernel::sub_inexact(c, a))) / 2;
+  const auto s1 = kernel::polygon_in_tetrahedron(big, a, b, c, up);
+  const auto s2 = kernel::polygon_in_tetrahedron(big, a, c, b, down);
+  INFO(to_string(s1.kind) << " " << s1.area << ", " << to_string(s2.kind) << " " << s2.area);
+  const double above = (s1.kind == SectionKind::Crossing || s1.side == Side::Above ? s1.area : 0) +
+                       (s2.kind == SectionKind::Crossing || s2.side == Side::Above ? s2.area : 0);
+  const double below = (s1.kind == SectionKind::Crossing || s1.side == Side::Below ? s1.area : 0) +
+                       (s2.kind == SectionKind::Crossing || s2.side == Side::Below ? s2.area : 0);
+  CHECK(std::max(above, below) == Approx(face).epsilon(1e-9));
+  CHECK(s1.area <= face * (1 + 1e-9));
+  CHECK(s2.area <= face * (1 + 1e-9));
+}

@@ -100,22 +100,30 @@ struct Inexact2 {
   double y() const { return py; }
 };
 
-// The whole section, in rounded arithmetic: its crossings as p + t (q - p).
+// The plane's crossing of tetrahedron edge pq (ends on opposite sides), exactly.
+EPoint crossing(const EPoint& origin, const CGAL::Vector_3<detail::EK>& normal, const EPoint& p, const EPoint& q) {
+  const ENumber dp = normal * (p - origin), dq = normal * (q - origin);
+  return p + (q - p) * ENumber(dp / (dp - dq));
+}
+
+// The whole section: its vertices exact, rounded once, its area in rounded arithmetic. (A
+// rounded crossing parameter would not do: a tetrahedron whose face lies within rounding of
+// the plane, as fracture faces in a fine mesh do, has a section as large as that face whose
+// crossings rounded plane offsets place anywhere along the edges.)
 double section_area_inexact(const FracturePolygon& polygon, const Projection& pr, const std::array<Point3, 4>& t,
                             const SectionLoop& loop) {
-  const Point3 n = polygon.normal_inexact();
-  const Point3& a = polygon.plane().a();
+  const PlaneClassifier& pl = polygon.plane();
+  const EPoint origin = to_ek(pl.a());
+  const auto normal = CGAL::cross_product(to_ek(pl.b()) - origin, to_ek(pl.c()) - origin);
   SmallVector<Inexact2> pts;
   for (const auto& e : loop) {
     const Point3& p = t[e[0]];
-    const Point3& q = t[e[1]];
     if (e[0] == e[1]) {
       pts.push_back({p[pr.u], p[pr.v]});
       continue;
     }
-    const double dp = dot_inexact(n, sub_inexact(p, a)), dq = dot_inexact(n, sub_inexact(q, a));
-    const double f = dp / (dp - dq);
-    pts.push_back({p[pr.u] + f * (q[pr.u] - p[pr.u]), p[pr.v] + f * (q[pr.v] - p[pr.v])});
+    const EPoint x = crossing(origin, normal, to_ek(p), to_ek(t[e[1]]));
+    pts.push_back({detail::round_exact(x[pr.u]), detail::round_exact(x[pr.v])});
   }
   return std::fabs(twice_area<Inexact2, double>(pts)) / 2 * pr.area_factor(polygon);
 }
@@ -133,9 +141,7 @@ double clipped_area_exact(const FracturePolygon& polygon, const Projection& pr, 
       cur.push_back(EPoint2(p[pr.u], p[pr.v]));
       continue;
     }
-    const EPoint q = to_ek(t[e[1]]);
-    const ENumber dp = normal * (p - origin), dq = normal * (q - origin);
-    const EPoint x = p + (q - p) * (dp / (dp - dq));
+    const EPoint x = crossing(origin, normal, p, to_ek(t[e[1]]));
     cur.push_back(EPoint2(x[pr.u], x[pr.v]));
   }
   // Sutherland-Hodgman against each edge's closed inner half-plane (at most polygon.size()
