@@ -202,7 +202,7 @@ struct Tally {
     worst_seconds = std::max(worst_seconds, r.seconds);
     seconds += r.seconds;
     const bool meshed_now = r.outcome == Outcome::Ok || r.outcome == Outcome::Holes || r.outcome == Outcome::Dropped ||
-                            r.outcome == Outcome::Invalid;
+                            r.outcome == Outcome::Invalid || r.outcome == Outcome::Degraded;
     if (!meshed_now) return;
     ++meshed;
     skipped += r.skipped_sub_polygons;

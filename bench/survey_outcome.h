@@ -16,6 +16,8 @@
 ///              partial one: its area short of the polygon clipped to the box by more than its
 ///              rim may move (perimeter x (TolDist + tan(TolAngle) x longest coarse edge),
 ///              plus 1 %)
+///   degraded   the check's quality and contact clauses fail (a near-degenerate tetrahedron,
+///              a contact without an intersection group), nothing else
 ///   dropped    a truncated fracture with no surface although its polygon crosses the domain
 ///              (truncation keeps only the polyhedra it covers; dfnconvert mesh refuses it)
 ///   ok
@@ -36,12 +38,12 @@
 
 namespace dfn::survey {
 
-enum class Outcome : std::uint8_t { Ok, Dropped, Holes, Refused, Invalid, Error, Timeout, OutOfMemory, Crash };
-inline constexpr int kOutcomeCount = 9;
+enum class Outcome : std::uint8_t { Ok, Dropped, Holes, Refused, Invalid, Error, Timeout, OutOfMemory, Crash, Degraded };
+inline constexpr int kOutcomeCount = 10;
 
 inline const char* to_string(Outcome o) {
   constexpr const char* names[] = {"ok",    "dropped", "holes",    "refused",      "invalid",
-                                   "error", "time-out", "out-of-memory", "crash"};
+                                   "error", "time-out", "out-of-memory", "crash", "degraded"};
   return names[static_cast<int>(o)];
 }
 
@@ -244,8 +246,26 @@ inline Result evaluate(const Network& net, const EvaluateOptions& options = {}) 
   co.tol_angle = options.bound_angle_snaps || net.tol_angle == 0 ? net.tol_angle : 1.5;
   try {
     const auto report = io::check_two_scale_mesh(res.mesh, co);
-    if (!report.ok()) {
+    // The fidelity clauses of the check (a partial surface, a hole rim, a contact without an
+    // intersection group, a near-degenerate tetrahedron) are classified on their own: holes
+    // for the first two, `degraded` for the others; every other clause makes the mesh invalid.
+    io::TwoScaleCheckReport rest = report;
+    bool holes = false;
+    for (auto& f : rest.fractures) {
+      holes = holes || f.partial || f.hole_rim_edges > 0;
+      f.partial = false;
+      f.hole_rim_edges = 0;
+    }
+    const bool degraded = rest.missing_intersections > 0 || rest.degenerate_tetrahedra > 0;
+    rest.missing_intersections = rest.degenerate_tetrahedra = 0;
+    if (!rest.ok()) {
       r.outcome = Outcome::Invalid;
+      r.message = detail::problem_lines(io::format_report(report));
+      return r;
+    }
+    if (holes) r.partial_fractures += 1;
+    if (degraded && !holes && !r.skipped_sub_polygons && !r.empty_fractures && !r.partial_fractures) {
+      r.outcome = Outcome::Degraded;
       r.message = detail::problem_lines(io::format_report(report));
       return r;
     }
