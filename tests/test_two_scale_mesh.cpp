@@ -44,6 +44,17 @@ io::TwoScaleCheckReport check(const io::Mesh& coarse, const TwoScaleResult& r, c
   return report;
 }
 
+// The two-scale check of a run with its own tolerances.
+io::TwoScaleCheckReport check_run(const io::Mesh& coarse, const TwoScaleResult& r, const io::FractureList& list,
+                                  double tol_dist, double tol_angle) {
+  io::TwoScaleCheckOptions o;
+  o.coarse = &coarse;
+  o.fractures = &list;
+  o.tol_dist = tol_dist;
+  o.tol_angle = tol_angle;
+  return io::check_two_scale_mesh(r.mesh, o);
+}
+
 }  // namespace
 
 TEST_CASE("no fractures: the coarse cells split into tetrahedra, every check passes") {
@@ -488,12 +499,7 @@ TEST_CASE("a shell that crashed TetGen: valid, or refused by name") {
   options.tol_angle = *cfg.tol_angle;
   try {
     const auto r = build_two_scale_mesh(coarse, cfg.fractures, options);
-    io::TwoScaleCheckOptions o;
-    o.coarse = &coarse;
-    o.fractures = &cfg.fractures;
-    o.tol_dist = options.tol_dist;
-    o.tol_angle = options.tol_angle;
-    const auto report = io::check_two_scale_mesh(r.mesh, o);
+    const auto report = check_run(coarse, r, cfg.fractures, options.tol_dist, options.tol_angle);
     INFO(io::format_report(report));
     CHECK(report.ok());
   } catch (const kernel::InputError& e) {
@@ -516,12 +522,7 @@ TEST_CASE("Berre case 4 in tetrahedra at the thesis' tolerances: bounded, valid 
   options.tol_angle = 0.2618;
   try {
     const auto r = build_two_scale_mesh(coarse, list, options);
-    io::TwoScaleCheckOptions o;
-    o.coarse = &coarse;
-    o.fractures = &list;
-    o.tol_dist = options.tol_dist;
-    o.tol_angle = options.tol_angle;
-    const auto report = io::check_two_scale_mesh(r.mesh, o);
+    const auto report = check_run(coarse, r, list, options.tol_dist, options.tol_angle);
     INFO(io::format_report(report));
     CHECK(report.ok());
   } catch (const kernel::InputError& e) {
