@@ -6,6 +6,7 @@ add_library(dfnkit_kernel STATIC
   src/fracture_polygon.cpp
   src/orient.cpp
   src/plane_classifier.cpp
+  src/plane_lift.cpp
   src/point_in_cell.cpp
   src/point_in_polygon.cpp
   src/point_in_triangle.cpp

@@ -18,6 +18,12 @@ set(_dfnkit_mesher_sources
   src/two_scale_mesh.cpp
   src/intersections.cpp
   src/volume_mesh.cpp
+  src/quality_pass.cpp
+  src/quality_mesh.cpp
+  src/quality_geometry.cpp
+  src/quality_flips.cpp
+  src/quality_smoothing.cpp
+  src/quality_split.cpp
   src/output_groups.cpp
   src/stats.cpp
   src/uniform_refinement.cpp

@@ -75,6 +75,10 @@ foreach(module skeleton_mesh polyhedra uniform_refinement tetrahedral_split
   endif()
 endforeach()
 
+# The quality pass: white-box tests of its operations, through the mesher's private headers.
+dfnkit_add_test(quality_pass dfnkit::mesher dfnkit::converters)
+target_include_directories(test_quality_pass PRIVATE ${PROJECT_SOURCE_DIR}/mesher/src)
+
 # The layout rules of docs/architecture.md (layers, file and function sizes, no path beside the
 # repository), on the tracked files.
 find_program(DFNKIT_GIT git)

@@ -36,6 +36,9 @@ struct MeshCommandLine {
   double tol_dist = -1, tol_angle = -1, min_dihedral = -1;  ///< -1: not given
   int pre_refine = -1;                                      ///< -1: not given
   bool binary = false, quality = false, renumber = false, allow_empty = false;
+  bool no_optimize = false;                                 ///< --no-optimize
+  int optimize_passes = -1;                                 ///< -1: not given
+  double optimize_gamma = -1;                               ///< -1: not given
 };
 CLI::App* add_mesh_command(CLI::App& app, MeshCommandLine& cli);
 int run_mesh(const MeshCommandLine& cli);

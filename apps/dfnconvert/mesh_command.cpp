@@ -59,6 +59,14 @@ CLI::App* add_mesh_command(CLI::App& app, MeshCommandLine& cli) {
   mesh->add_flag("--allow-empty-fractures", cli.allow_empty,
                  "Write the mesh even when a fracture ends with no surface (a warning instead of exit 1)");
   mesh->add_flag("--quality", cli.quality, "Quality refinement inside polyhedra (TetGen -q, interior points only)");
+  mesh->add_flag("--no-optimize", cli.no_optimize, "Skip the quality pass after the volume mesh (flips, smoothing, sliding, splits)");
+  mesh->add_option("--optimize-passes", cli.optimize_passes,
+                   "Most sweeps of the quality pass (default " + std::to_string(dfn::mesher::Parameters{}.optimize_passes) + ")")
+      ->check(CLI::Range(0, 100));
+  mesh->add_option("--optimize-gamma", cli.optimize_gamma,
+                   "Gmsh gamma below which the quality pass works on a tetrahedron (default " +
+                       default_text(dfn::mesher::Parameters{}.optimize_gamma) + ")")
+      ->check(CLI::Range(0.0, 1.0));
   mesh->add_option("-o,--output", cli.out, "Output mesh (.msh, .vtu, .exo; default: CONFIG with .msh)");
   mesh->add_option("--format", cli.format, "Output format: msh22, msh41, vtu or exo (default: from the extension)")
       ->check(CLI::IsMember({"msh22", "msh41", "vtu", "exo"}));
@@ -76,6 +84,9 @@ dfn::mesher::Parameters mesh_parameters(const std::optional<dfn::io::DfnConfig>&
   if (cli.min_dihedral >= 0) p.min_dihedral = cli.min_dihedral;
   p.names = cli.names == "dfnmesh" ? dfn::mesher::OutputNames::Dfnmesh : dfn::mesher::OutputNames::Dfnkit;
   p.quality = cli.quality;
+  p.optimize = !cli.no_optimize;
+  if (cli.optimize_passes >= 0) p.optimize_passes = cli.optimize_passes;
+  if (cli.optimize_gamma >= 0) p.optimize_gamma = cli.optimize_gamma;
   return p;
 }
 

@@ -58,6 +58,23 @@ Json to_json(const QualityReport& r) {
           {"histogram", r.gamma_histogram}};
 }
 
+Json to_json(const OperationCount& c) { return {{"accepted", c.accepted}, {"rejected", c.rejected}}; }
+
+Json to_json(const QualityPassReport& r) {
+  return {{"optimized", r.optimized},
+          {"seconds", r.seconds_quality},
+          {"passes_run", r.passes_run},
+          {"region_tetrahedra", r.region_tetrahedra},
+          {"before", {{"min", r.gamma_min_before}, {"mean", r.gamma_mean_before},
+                      {"below_target", r.below_target_before}, {"below_0.1", r.below_0_1_before}}},
+          {"after", {{"min", r.gamma_min_after}, {"mean", r.gamma_mean_after},
+                     {"below_target", r.below_target_after}, {"below_0.1", r.below_0_1_after}}},
+          {"operations", {{"flip_2_3", to_json(r.flips_2_3)}, {"flip_3_2", to_json(r.flips_3_2)},
+                          {"flip_4_4", to_json(r.flips_4_4)}, {"edge_removal_5_to_7", to_json(r.edge_removals)},
+                          {"smoothing", to_json(r.smoothing)}, {"fracture_sliding", to_json(r.fracture_sliding)},
+                          {"face_sliding", to_json(r.face_sliding)}, {"edge_split", to_json(r.edge_splits)}}}};
+}
+
 Json to_json(const FractureStats& f) {
   return {{"index", f.index},
           {"limit", f.limit},
@@ -96,11 +113,13 @@ Json stats_json(const TwoScaleStats& s) {
                   {"fractures", s.seconds_fractures},
                   {"intersections", s.seconds_intersections},
                   {"volumes", s.seconds_volumes},
+                  {"quality_pass", s.seconds_quality},
                   {"output", s.seconds_output}};
   j["coarse"] = to_json(static_cast<const SkeletonReport&>(s));
   j["polyhedra"] = to_json(static_cast<const VolumeReport&>(s));
   j["counts"] = to_json(static_cast<const OutputReport&>(s));
   j["quality"] = to_json(static_cast<const QualityReport&>(s));
+  j["quality_pass"] = to_json(static_cast<const QualityPassReport&>(s));
   j["fractures"] = Json::array();
   for (const auto& f : s.fractures) j["fractures"].push_back(to_json(f));
   j["intersections"] = Json::array();

@@ -118,6 +118,9 @@ TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list
   report_progress(parameters, "volumes");
   put(st, mesh_volumes(state, parameters));
   st.seconds_volumes = clock.lap();
+  if (parameters.optimize) report_progress(parameters, "quality");
+  put(st, improve_quality(state, parameters));
+  clock.lap();  // the step times itself (seconds_quality)
   report_progress(parameters, "output");
   put(st, build_output_groups(coarse, state, parameters));
   put(st, measure_quality(state));

@@ -7,6 +7,7 @@
 //   insert_fractures     3.2-3.4 two_scale_mesh.cpp each fracture, then the final surfaces
 //   find_intersections   3.5   intersections.cpp    contacts, Dijkstra on shared edges
 //   mesh_volumes         3.7   volume_mesh.cpp      tables, cone stars, TetGen
+//   improve_quality            quality_pass.cpp     flips, smoothing, sliding, splits
 //   build_output_groups        output_groups.cpp    cells and physical groups
 //   measure_quality            stats.cpp            Gmsh's gamma of the tetrahedra
 
@@ -83,6 +84,14 @@ IntersectionReport find_intersections(TwoScaleState& state, const Parameters& pa
 /// Thesis 3.7: the tetrahedra of every alive polyhedron, its shell kept: untouched coarse
 /// cells by table (tetrahedral_split.h), the others by the best cone tiling or TetGen.
 VolumeReport mesh_volumes(TwoScaleState& state, const Parameters& parameters);
+
+/// The quality pass (docs/mesher.md): local flips, smoothing, sliding and sliver splits of
+/// the tetrahedra below parameters.optimize_gamma and their neighbourhoods, each accepted only
+/// when every tetrahedron it makes is positive (exact orient3d) and the worst gamma of those
+/// it replaces strictly improves. Constrained triangles (fracture surfaces, coarse skeleton,
+/// domain boundary) stay faces of the mesh, coarse nodes stay where they are, and every
+/// tetrahedron stays in its coarse element. Does nothing unless parameters.optimize.
+QualityPassReport improve_quality(TwoScaleState& state, const Parameters& parameters);
 
 /// The cells and physical groups of docs/mesher.md (output groups) into state.mesh: the
 /// volumes, fracture surfaces, domain boundary, coarse skeleton, fracture boundaries and

@@ -61,6 +61,15 @@ struct Parameters {
   /// Quality refinement inside polyhedra (TetGen -q with interior points only); the cone
   /// tilings are then not tried.
   bool quality = false;
+  /// The quality pass after the volume mesh (improve_quality, docs/mesher.md): flips,
+  /// smoothing, sliding and sliver splits where gamma is below optimize_gamma. On by default.
+  bool optimize = true;
+  /// Count: the most sweeps the quality pass makes over its tetrahedra below optimize_gamma
+  /// (each visits each of them once; a sweep after the first only visits those near a change).
+  int optimize_passes = 3;
+  /// Dimensionless (Gmsh gamma): tetrahedra below it, and their neighbourhoods, are worked on
+  /// by the quality pass.
+  double optimize_gamma = 0.3;
   /// Called with a short line at each stage and after each fracture (may be empty).
   std::function<void(const std::string&)> progress;
 };

@@ -10,6 +10,7 @@
 ///   find_intersections   fracture-fracture intersections, Dijkstra on shared edges (3.5)
 ///   mesh_volumes         the volume mesh per polyhedron: untouched coarse cells by table
 ///                        (tetrahedral_split.h), the others by cones or TetGen, shells kept (3.7)
+///   improve_quality      local flips, smoothing, sliding and splits where gamma is low
 ///   build_output_groups  the cells and physical groups written (docs/mesher.md)
 ///   measure_quality      Gmsh's gamma of the tetrahedra
 /// TwoScaleStats is those reports together, with the timings and the warnings.
@@ -70,6 +71,26 @@ struct VolumeReport {
               tetgen_polyhedra = 0, steiner_points = 0, non_convex_polyhedra = 0;
 };
 
+/// How often an operation of the quality pass was done, and how often it was tried and
+/// refused (a tetrahedron would not be positive, or the worst gamma would not improve).
+struct OperationCount {
+  std::size_t accepted = 0, rejected = 0;
+};
+
+/// improve_quality: the quality pass after the volume mesh (docs/mesher.md), with Gmsh's
+/// gamma (kernel::tetrahedron_gamma_gmsh) of every tetrahedron before and after it.
+struct QualityPassReport {
+  bool optimized = false;  ///< the pass ran (Parameters::optimize)
+  double gamma_min_before = 0, gamma_mean_before = 0, gamma_min_after = 0, gamma_mean_after = 0;
+  /// Tetrahedra below Parameters::optimize_gamma, and below 0.1.
+  std::size_t below_target_before = 0, below_target_after = 0, below_0_1_before = 0, below_0_1_after = 0;
+  std::size_t region_tetrahedra = 0;  ///< the working region: tetrahedra near those below target
+  std::size_t passes_run = 0;         ///< sweeps that found work
+  OperationCount flips_2_3, flips_3_2, flips_4_4, edge_removals;  ///< edge removals: rings of 5 and more
+  OperationCount smoothing, fracture_sliding, face_sliding, edge_splits;
+  double seconds_quality = 0;  ///< wall seconds of the step
+};
+
 /// build_output_groups: the cells written, by group kind.
 struct OutputReport {
   std::size_t nodes = 0, tetrahedra = 0, fracture_triangles = 0, boundary_edges = 0, intersection_edges = 0,
@@ -84,7 +105,13 @@ struct QualityReport {
 
 /// The steps' reports (as bases, so that their fields read stats.untouched_elements), the
 /// wall seconds of each step, and the warnings of all steps in step order.
-struct TwoScaleStats : SkeletonReport, InsertionReport, IntersectionReport, VolumeReport, OutputReport, QualityReport {
+struct TwoScaleStats : SkeletonReport,
+                       InsertionReport,
+                       IntersectionReport,
+                       VolumeReport,
+                       QualityPassReport,
+                       OutputReport,
+                       QualityReport {
   /// seconds_output covers build_output_groups and measure_quality.
   double seconds_skeleton = 0, seconds_fractures = 0, seconds_intersections = 0, seconds_volumes = 0,
          seconds_output = 0;
