@@ -207,9 +207,10 @@ TEST_CASE("quality_pass: a move that would invert a tetrahedron is refused") {
     const auto& t = m.tet(u);
     scratch.moving.add(t, int(std::find(t.begin(), t.end(), 4) - t.begin()));
   }
-  CHECK(quality::star_quality(m.nodes, scratch.moving, {0.2, 0.2, -0.01}, -1) == -1);
-  CHECK(quality::star_quality(m.nodes, scratch.moving, {0.2, 0.2, 0}, -1) == -1);  // flat: not positive
-  CHECK(quality::star_quality(m.nodes, scratch.moving, {0.2, 0.2, 0.2}, -1) > 0);
+  const quality::SetQuality anything{-1, 1 << 20, 1 << 20};  // no bound
+  CHECK(quality::star_quality(m.nodes, scratch.moving, {0.2, 0.2, -0.01}, anything, 1.0).worst == -1);
+  CHECK(quality::star_quality(m.nodes, scratch.moving, {0.2, 0.2, 0}, anything, 1.0).worst == -1);  // flat
+  CHECK(quality::star_quality(m.nodes, scratch.moving, {0.2, 0.2, 0.2}, anything, 1.0).worst > 0);
 }
 
 TEST_CASE("quality_pass: a node at the best place of its star is not moved") {
@@ -321,7 +322,7 @@ TEST_CASE("quality_pass: the long interior edge of three needles is split, its n
   // (the triangle's centroid) the six halves have 0.44.
   auto s = hand_state(bipyramid(1.2), {{0, 1, 3, 4}, {1, 2, 3, 4}, {2, 0, 3, 4}});
   const auto g = gammas(s);
-  QualityMesh m(s, g, 0.5);
+  QualityMesh m(s, g, 0.3);  // all three below it, none of the six
   Scratch scratch;
   REQUIRE(quality::split_edge(m, 0, slot(s, 0, 3), slot(s, 0, 4), scratch) == Outcome::Accepted);
   CHECK(alive(m) == 6);

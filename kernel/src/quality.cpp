@@ -30,6 +30,25 @@ bool normalise(std::array<Point3, N>& e) {
   return true;
 }
 
+// Whether normalise() can be skipped with the same result to the last bit: the largest edge
+// component m in [2^-100, 2^100] and every nonzero one at least 2^-100 m. Then every
+// intermediate of the measures (products of up to four components, their sums and
+// differences) is a normal double both as computed and as normalise() would scale it, so
+// each rounding is the same, scaled by a power of two, and the scale-invariant quotient is
+// identical. This only saves the scaling's time.
+template <std::size_t N>
+bool unscaled_is_exact(const std::array<Point3, N>& e) {
+  double m = 0;
+  for (const Point3& v : e) m = std::max({m, std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+  constexpr double lo = 0x1p-100, hi = 0x1p100;
+  if (!(m >= lo && m <= hi)) return false;  // also NaN and infinities
+  const double floor = m * 0x1p-100;
+  for (const Point3& v : e)
+    for (double c : {v.x, v.y, v.z})
+      if (c != 0 && std::fabs(c) < floor) return false;
+  return true;
+}
+
 double det_inexact(const Point3& u, const Point3& v, const Point3& w) {
   return dot_inexact(u, cross_inexact(v, w));
 }
@@ -64,7 +83,7 @@ double tetrahedron_gamma_gmsh(const Point3& a, const Point3& b, const Point3& c,
   // ab, ac, ad, bc, bd, cd
   std::array<Point3, 6> e{sub_inexact(b, a), sub_inexact(c, a), sub_inexact(d, a),
                           sub_inexact(c, b), sub_inexact(d, b), sub_inexact(d, c)};
-  if (!normalise(e)) return 0;
+  if (!unscaled_is_exact(e) && !normalise(e)) return 0;
   const double v6 = std::fabs(det_inexact(e[0], e[1], e[2]));  // six times the volume
   if (v6 == 0) return 0;
   // Twice the face areas: abc, abd, acd, bcd.

@@ -20,20 +20,27 @@ bool edge_exists(const QualityMesh& m, Node n, Node x, std::vector<Local>& buf) 
   return std::any_of(buf.begin(), buf.end(), [&](Local u) { return contains(m.tet(u), x); });
 }
 
-// Positive orientation and gammas of s.new_tets, stopping when one is not positive or not
-// above `floor`; their worst gamma (in s.new_gammas), or -1.
-double new_tets_quality(const QualityMesh& m, Scratch& s, double floor) {
+// Positive orientation and gammas of s.new_tets (into s.new_gammas), stopping when one is not
+// positive or they cannot be better() than `bound`: their quality, or kInvalid.
+SetQuality new_tets_quality(const QualityMesh& m, Scratch& s, const SetQuality& bound) {
   for (const Tet& t : s.new_tets)
-    if (!positive_with(m.nodes, t, -1, {})) return -1;
+    if (!positive_with(m.nodes, t, -1, {})) return kInvalid;
   s.new_gammas.clear();
-  double worst = 1;
+  SetQuality q;
   for (const Tet& t : s.new_tets) {
     const double g = gamma_of(m.nodes, t);
-    if (g <= floor) return -1;
+    q.add(g, m.target());
+    if (g <= bound.worst || q.below_target > bound.below_target || q.below_0_1 > bound.below_0_1) return kInvalid;
     s.new_gammas.push_back(g);
-    worst = std::min(worst, g);
   }
-  return worst;
+  return q;
+}
+
+// The quality of tetrahedra [b, e) as they are.
+SetQuality old_quality(const QualityMesh& m, const Local* b, const Local* e) {
+  SetQuality q;
+  for (const Local* t = b; t != e; ++t) q.add(m.gamma(*t), m.target());
+  return q;
 }
 
 }  // namespace
@@ -65,12 +72,14 @@ Outcome flip_2_3(QualityMesh& m, Local t, int k, Scratch& s) {
   Local t2 = -1;
   for (Local u : s.star)
     if (u != t && contains(m.tet(u), f[0]) && contains(m.tet(u), f[1]) && contains(m.tet(u), f[2])) t2 = u;
-  if (t2 < 0 || m.coarse(t2) != m.coarse(t)) return Outcome::NotApplicable;
+  if (t2 < 0 || m.coarse(t2) != m.coarse(t) || !(m.gamma(t2) < m.target())) return Outcome::NotApplicable;
+  const std::uint64_t pair = (std::uint64_t(std::uint32_t(std::min(t, t2))) << 32) | std::uint32_t(std::max(t, t2));
+  if (!s.failed_flips.insert(pair).second) return Outcome::NotApplicable;  // tried from t2 this sweep
   Node e = -1;
   for (Node n : m.tet(t2))
     if (n != f[0] && n != f[1] && n != f[2]) e = n;
   const Node probe = m.complete(d) ? d : (m.complete(e) ? e : -1);
-  if (probe < 0 || edge_exists(m, probe, probe == d ? e : d, s.star2)) return Outcome::NotApplicable;
+  if (probe < 0) return Outcome::NotApplicable;
   // The faces of t other than the shared one keep their orientation, with e as new apex.
   s.new_tets.clear();
   for (int j = 0; j < 4; ++j) {
@@ -79,8 +88,11 @@ Outcome flip_2_3(QualityMesh& m, Local t, int k, Scratch& s) {
     n[std::size_t(j)] = e;
     s.new_tets.push_back(n);
   }
-  if (new_tets_quality(m, s, std::min(m.gamma(t), m.gamma(t2))) < 0) return Outcome::Rejected;
   const Local old[2] = {t, t2};
+  const SetQuality before = old_quality(m, old, old + 2);
+  if (!better(new_tets_quality(m, s, before), before)) return Outcome::Rejected;
+  // The new edge d-e must not exist yet (it cannot in a valid mesh: checked, not assumed).
+  if (edge_exists(m, probe, probe == d ? e : d, s.star2)) return Outcome::Rejected;
   replace(m, old, old + 2, s.new_tets, s.new_gammas, m.coarse(t), s);
   return Outcome::Accepted;
 }
@@ -132,12 +144,12 @@ bool fan_collides(const QualityMesh& m, std::size_t iq, Scratch& s) {
 Outcome remove_edge(QualityMesh& m, Local t, int i, int j, Scratch& s, std::size_t& ring) {
   ring = 0;
   const Node a = m.tet(t)[std::size_t(i)], b = m.tet(t)[std::size_t(j)];
+  if (!s.failed_removals.insert(edge_key(a, b)).second) return Outcome::NotApplicable;  // tried this sweep
   if (m.edge_constrained(a, b)) return Outcome::NotApplicable;
   if (!edge_ring(m, a, b, m.coarse(t), kMaxRemovalRing, s)) return Outcome::NotApplicable;
   ring = s.ring.size();
-  double old = 1;
-  for (Local u : s.ring) old = std::min(old, m.gamma(u));
-  double best = old;
+  const SetQuality old = old_quality(m, s.ring.data(), s.ring.data() + s.ring.size());
+  SetQuality best = old;  // the best fan's worst gamma, the old counts as bounds
   std::size_t best_q = s.cycle.size();
   bool tried = false;
   for (std::size_t iq = 0; iq < s.cycle.size(); ++iq) {
@@ -157,9 +169,9 @@ Outcome remove_edge(QualityMesh& m, Local t, int i, int j, Scratch& s, std::size
       x[std::size_t(slot_of(r, a))] = q;
       s.new_tets.push_back(x);
     }
-    const double g = new_tets_quality(m, s, best);
-    if (g < 0 || fan_collides(m, iq, s)) continue;
-    best = g;
+    const SetQuality g = new_tets_quality(m, s, best);
+    if (!better(g, best) || fan_collides(m, iq, s)) continue;
+    best.worst = g.worst;
     best_q = iq;
     s.best_tets = s.new_tets;
     s.best_gammas = s.new_gammas;

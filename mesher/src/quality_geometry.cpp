@@ -26,8 +26,13 @@ const Point3& corner(const std::vector<Point3>& nodes, const Tet& t, int s, cons
 }  // namespace
 
 bool positive_with(const std::vector<Point3>& nodes, const Tet& t, int s, const Point3& p) {
-  return kernel::orient3d(corner(nodes, t, s, p, 0), corner(nodes, t, s, p, 1), corner(nodes, t, s, p, 2),
-                          corner(nodes, t, s, p, 3)) == kernel::Sign::Positive;
+  const Point3 &a = corner(nodes, t, s, p, 0), &b = corner(nodes, t, s, p, 1), &c = corner(nodes, t, s, p, 2),
+               &d = corner(nodes, t, s, p, 3);
+  // Four corners with one coordinate equal (on an axis-parallel fracture or face) are exactly
+  // coplanar: decided here, without orient3d's exact fallback, which such inputs always reach.
+  for (int k = 0; k < 3; ++k)
+    if (a[k] == b[k] && a[k] == c[k] && a[k] == d[k]) return false;
+  return kernel::orient3d(a, b, c, d) == kernel::Sign::Positive;
 }
 
 double gamma_with(const std::vector<Point3>& nodes, const Tet& t, int s, const Point3& p) {
@@ -40,22 +45,22 @@ double gamma_of(const std::vector<Point3>& nodes, const Tet& t) {
                                         nodes[std::size_t(t[3])]);
 }
 
-double star_quality(const std::vector<Point3>& nodes, const MovingStar& star, const Point3& p, double floor,
-                    std::vector<double>* gammas) {
+SetQuality star_quality(const std::vector<Point3>& nodes, const MovingStar& star, const Point3& p,
+                        const SetQuality& bound, double target, std::vector<double>* gammas) {
   for (std::size_t i = 0; i < star.size(); ++i)
-    if (!positive_with(nodes, star.tets[i], star.slot[i], p)) return -1;
-  double worst = 1;
+    if (!positive_with(nodes, star.tets[i], star.slot[i], p)) return kInvalid;
+  SetQuality q;
   if (gammas) gammas->clear();
   for (std::size_t i = 0; i < star.size(); ++i) {
     const double g = gamma_with(nodes, star.tets[i], star.slot[i], p);
+    q.add(g, target);
     if (gammas) {
       gammas->push_back(g);
-    } else if (g <= floor) {
-      return g;
+    } else if (g <= bound.worst || q.below_target > bound.below_target || q.below_0_1 > bound.below_0_1) {
+      return kInvalid;
     }
-    worst = std::min(worst, g);
   }
-  return worst;
+  return q;
 }
 
 namespace {

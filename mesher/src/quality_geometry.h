@@ -40,11 +40,31 @@ double gamma_with(const std::vector<Point3>& nodes, const Tet& t, int s, const P
 /// Gmsh gamma of t as it is.
 double gamma_of(const std::vector<Point3>& nodes, const Tet& t);
 
-/// The worst gamma of the star with its node at p, or -1 when a tetrahedron is not positively
-/// oriented (exact orient3d; all are checked before any gamma). Stops at the first gamma at
-/// most `floor` and returns it. When `gammas` is given, every gamma is stored there (no stop).
-double star_quality(const std::vector<Point3>& nodes, const MovingStar& star, const Point3& p, double floor,
-                    std::vector<double>* gammas = nullptr);
+/// What an operation compares between the tetrahedra it removes and those it makes: the
+/// worst gamma, and how many are below 0.1 and below the pass' target.
+struct SetQuality {
+  double worst = 1;
+  int below_target = 0, below_0_1 = 0;
+  void add(double g, double target) {
+    worst = g < worst ? g : worst;
+    below_target += g < target;
+    below_0_1 += g < 0.1;
+  }
+};
+/// The acceptance rule: a strictly higher worst gamma, and no more tetrahedra below 0.1 nor
+/// below the target (so that no operation grows the low end of the histogram).
+inline bool better(const SetQuality& a, const SetQuality& old) {
+  return a.worst > old.worst && a.below_target <= old.below_target && a.below_0_1 <= old.below_0_1;
+}
+/// A SetQuality that marks a failed evaluation (worse than anything).
+inline constexpr SetQuality kInvalid{-1, 0, 0};
+
+/// The quality of the star with its node at p, or kInvalid when a tetrahedron is not
+/// positively oriented (exact orient3d; all are checked before any gamma), or as soon as it
+/// cannot be better() than `bound` (then no gamma is stored). When `gammas` is given, every
+/// gamma is stored there and the evaluation does not stop early.
+SetQuality star_quality(const std::vector<Point3>& nodes, const MovingStar& star, const Point3& p,
+                        const SetQuality& bound, double target, std::vector<double>* gammas = nullptr);
 
 /// Where smoothing tries to move the node (Laplacian-like targets, in that order): the
 /// centroid of the other corners of the star's tetrahedra (each counted once per tetrahedron),

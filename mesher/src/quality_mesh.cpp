@@ -13,7 +13,7 @@
 namespace dfn::mesher::quality {
 
 QualityMesh::QualityMesh(TwoScaleState& state, const std::vector<double>& gamma, double target)
-    : nodes(state.mesh.nodes) {
+    : nodes(state.mesh.nodes), target_(target) {
   build_region(state, gamma, target);
   build_incidence();
   collect_constraints(state);

@@ -68,6 +68,8 @@ class QualityMesh {
   QualityMesh(TwoScaleState& state, const std::vector<double>& gamma, double target);
 
   std::vector<kernel::Point3>& nodes;  // state.mesh.nodes: moved and appended in place
+  /// The pass' target gamma (Parameters::optimize_gamma).
+  double target() const { return target_; }
 
   // --- tetrahedra ---------------------------------------------------------------------
   std::size_t tet_count() const { return tets_.size(); }
@@ -117,6 +119,7 @@ class QualityMesh {
   void classify_vertices(const TwoScaleState& state);
   std::int32_t add_vertex(Node n);
 
+  double target_ = 0;
   std::vector<Tet> tets_;
   std::vector<Index> coarse_;
   std::vector<double> gamma_;

@@ -20,6 +20,8 @@
 // boundary within the face's plane up to the rounding of kernel::lift_onto_plane (half an ulp
 // of one coordinate); the fan check keeps the face's triangles tiling the same polygon.
 #include <cstddef>
+#include <cstdint>
+#include <unordered_set>
 #include <vector>
 
 #include "quality_geometry.h"
@@ -32,8 +34,10 @@ namespace dfn::mesher::quality {
 /// positive or the worst gamma would not improve. Accepted: done.
 enum class Outcome { NotApplicable, Rejected, Accepted };
 
-/// Largest ring of tetrahedra around an edge that edge removal replaces (2n - 4 new).
-inline constexpr std::size_t kMaxRemovalRing = 7;
+/// Largest ring of tetrahedra around an edge that edge removal replaces (2n - 4 new): 3-2 and
+/// 4-4 flips. Rings of 5 to 7 were tried: on Table 4.2 they succeeded in 0.4 % of the
+/// attempts (1 % on Berre case 3), at the cost of the most evaluations per attempt.
+inline constexpr std::size_t kMaxRemovalRing = 4;
 /// Largest ring of tetrahedra around an edge that a split replaces (2n new).
 inline constexpr std::size_t kMaxSplitRing = 32;
 /// Step lengths, as fractions of the way to each smoothing target, that a move tries.
@@ -51,12 +55,23 @@ struct Scratch {
   std::vector<double> new_gammas, best_gammas;
   FanScratch fan;
   std::vector<Node> touched;  ///< on acceptance: the nodes of every tetrahedron changed
+  Node moved = -1;            ///< on a move's acceptance: the node moved
+  /// Attempts that failed in the current sweep, not repeated from another tetrahedron of the
+  /// same face or edge in that sweep (membership only: the order never matters). Faces by
+  /// their two tetrahedra (local ids, never reused), edges by edge_key.
+  std::unordered_set<std::uint64_t> failed_flips, failed_removals, failed_splits;
+  void new_sweep() {
+    failed_flips.clear();
+    failed_removals.clear();
+    failed_splits.clear();
+  }
 };
 
 /// 2-3 flip across the face of t opposite slot k: t and its neighbour there (one coarse
-/// element, the face not constrained) become three tetrahedra around the new edge joining
-/// their apexes (which must not be an edge already). Needs a complete node on the face and
-/// a complete apex.
+/// element, the face not constrained, the neighbour below the target too) become three
+/// tetrahedra around the new edge joining their apexes (which must not be an edge already).
+/// Needs a complete node on the face and a complete apex. (With a neighbour above the target
+/// it succeeded about once in 10^4 attempts on Table 4.2.)
 Outcome flip_2_3(QualityMesh& m, Local t, int k, Scratch& s);
 
 /// Edge removal of t's edge (slots i, j): the ring of n = 3..kMaxRemovalRing tetrahedra
@@ -71,7 +86,8 @@ Outcome remove_edge(QualityMesh& m, Local t, int i, int j, Scratch& s, std::size
 /// exactly (kernel::lift_onto_plane). Needs a complete node (free and sliding ones are).
 Outcome move_node(QualityMesh& m, Node v, Scratch& s);
 
-/// Split of t's edge (slots i, j) at a new node, first at its midpoint and then smoothed:
+/// Split of t's edge (slots i, j) at a new node, at its midpoint or moved toward the ideal
+/// apexes of its tetrahedra (split_position, quality_search.h):
 /// every tetrahedron of the ring (one coarse element, closed, at most kMaxSplitRing, the
 /// edge on no constrained triangle) is cut in two. The new node lies inside the coarse
 /// element (inside the ring's union, which validity guarantees) and on no constraint.

@@ -1,7 +1,7 @@
 // The quality pass after the volume mesh, in the spirit of TetWild's local operations: the
 // tetrahedra below Parameters::optimize_gamma, worst first, each given the first operation
-// that improves it (2-3 flips across its faces, edge removals of its edges, moves of its
-// nodes, a split of its longest edges), in at most optimize_passes sweeps. The operations and
+// that improves it (edge removals of its edges, moves of its nodes, 2-3 flips across its
+// faces, a split of its longest splittable edge), in at most optimize_passes sweeps. The operations and
 // why they keep the mesh valid: quality_ops.h; the working region: quality_mesh.h.
 #include <algorithm>
 #include <chrono>
@@ -18,15 +18,16 @@ namespace {
 
 /// Edges of a tetrahedron by slots.
 constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-/// Edges a sliver's split tries, longest first.
-constexpr int kSplitTries = 2;
+/// Edges a sliver's split tries, longest first (a second one rarely succeeded).
+constexpr int kSplitTries = 1;
 
 void count(Outcome o, OperationCount& c) {
   if (o == Outcome::Accepted) ++c.accepted;
   if (o == Outcome::Rejected) ++c.rejected;
 }
 
-// Per-vertex stamps of the sweeps (grown when splits add nodes).
+// Per-vertex stamps of the sweeps (grown when splits add nodes): the last sweep that moved
+// the node, and the last that tried to.
 struct Stamps {
   std::vector<int> changed, tried;
   void fit(std::size_t n) {
@@ -37,17 +38,14 @@ struct Stamps {
   }
 };
 
-// The first operation that improves tetrahedron t. Its nodes are moved at most once per sweep.
+// The first operation that improves tetrahedron t, the most often successful first (measured
+// on Table 4.2 and the Berre cases): edge removals (3-2, 4-4), moves of its
+// nodes (each at most once per sweep), 2-3 flips, a split of its longest edge.
 bool improve_tet(QualityMesh& m, Local t, int sweep, Scratch& s, Stamps& st, QualityPassReport& r) {
-  for (int k = 0; k < 4; ++k) {
-    const Outcome o = flip_2_3(m, t, k, s);
-    count(o, r.flips_2_3);
-    if (o == Outcome::Accepted) return true;
-  }
   for (const auto& e : kEdges) {
     std::size_t ring = 0;
     const Outcome o = remove_edge(m, t, e[0], e[1], s, ring);
-    count(o, ring == 3 ? r.flips_3_2 : ring == 4 ? r.flips_4_4 : r.edge_removals);
+    count(o, ring == 3 ? r.flips_3_2 : r.flips_4_4);  // rings of 3 and 4 only
     if (o == Outcome::Accepted) return true;
   }
   const Tet tet = m.tet(t);
@@ -63,7 +61,12 @@ bool improve_tet(QualityMesh& m, Local t, int sweep, Scratch& s, Stamps& st, Qua
     count(o, c);
     if (o == Outcome::Accepted) return true;
   }
-  // A split, longest edges first (ties by slot order).
+  for (int k = 0; k < 4; ++k) {
+    const Outcome o = flip_2_3(m, t, k, s);
+    count(o, r.flips_2_3);
+    if (o == Outcome::Accepted) return true;
+  }
+  // A split, longest edges first (ties by slot order), until one is tried.
   std::array<int, 6> order{0, 1, 2, 3, 4, 5};
   double len[6];
   for (int e = 0; e < 6; ++e)
@@ -81,35 +84,40 @@ bool improve_tet(QualityMesh& m, Local t, int sweep, Scratch& s, Stamps& st, Qua
 }
 
 // Sweeps over the tetrahedra below target, worst first (ties by id: deterministic). The
-// first sweep visits all of them, later ones those with a node changed in the sweep before.
-// Each sweep's queue is fixed when it starts (at most the working mesh's size), and each
-// queued tetrahedron gets at most one operation: every sweep is bounded.
+// first sweep visits all of them; a later one only those the sweep before made or reshaped
+// (added, or with a node moved): a tetrahedron no operation improved stays so unless it
+// changes. Each sweep's queue is fixed when it starts (at most the working mesh's size), and
+// each queued tetrahedron gets at most one operation: every sweep is bounded.
 void run_sweeps(QualityMesh& m, const Parameters& parameters, QualityPassReport& r) {
   Scratch s;
   Stamps st;
   std::vector<Local> queue;
   const double target = parameters.optimize_gamma;
+  Local first_new = 0;  // the tetrahedra added by the sweep before start here
   for (int sweep = 1; sweep <= parameters.optimize_passes; ++sweep) {
     st.fit(m.vertex_count());
     queue.clear();
     for (Local t = 0; t < Local(m.tet_count()); ++t) {
       if (m.dead(t) || !(m.gamma(t) < target)) continue;
-      bool near_change = sweep == 1;
-      for (Node n : m.tet(t)) near_change |= st.changed[std::size_t(m.vertex_of(n))] == sweep - 1;
-      if (near_change) queue.push_back(t);
+      bool changed = sweep == 1 || t >= first_new;
+      for (Node n : m.tet(t)) changed |= st.changed[std::size_t(m.vertex_of(n))] == sweep - 1;
+      if (changed) queue.push_back(t);
     }
     if (queue.empty()) break;
     std::sort(queue.begin(), queue.end(), [&](Local a, Local b) {
       return m.gamma(a) < m.gamma(b) || (m.gamma(a) == m.gamma(b) && a < b);
     });
     ++r.passes_run;
+    s.new_sweep();
+    first_new = Local(m.tet_count());
     std::size_t accepted = 0;
     for (Local t : queue) {
       if (m.dead(t) || !(m.gamma(t) < target)) continue;
+      s.moved = -1;
       if (!improve_tet(m, t, sweep, s, st, r)) continue;
       ++accepted;
       st.fit(m.vertex_count());
-      for (Node n : s.touched) st.changed[std::size_t(m.vertex_of(n))] = sweep;
+      if (s.moved >= 0) st.changed[std::size_t(m.vertex_of(s.moved))] = sweep;
     }
     if (accepted == 0) break;
   }

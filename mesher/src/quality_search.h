@@ -11,13 +11,16 @@ struct SlideConstraint {
   kernel::Sign sign = kernel::Sign::Zero;
 };
 
-/// The best position of the moving node of s.moving, from p0 where the star's worst gamma
-/// is `old` (tetrahedron `worst` of s.moving the worst): each smoothing target at each of
+/// The best position of the moving node of s.moving, from p0 (tetrahedron `worst` of
+/// s.moving the worst there), better() than `old`: each smoothing target at each of
 /// kMoveSteps, a sliding node's displacement projected into its plane and its fan kept
-/// unfolded, the winner lifted exactly onto the plane and checked again. Returns the best
-/// worst gamma above `old` (the position in best_p), or -1 when none is valid and better.
-/// At most 3 x |kMoveSteps| + 1 evaluations of the star.
-double best_position(const QualityMesh& m, Scratch& s, const Point3& p0, double old, std::size_t worst,
-                     const SlideConstraint* slide, Point3& best_p);
+/// unfolded, the winner lifted exactly onto the plane and checked again. Returns whether one
+/// was found (the position in best_p, its gammas in s.gammas, in s.moving's order). At most
+/// 3 x |kMoveSteps| + 2 evaluations of the star.
+bool best_position(const QualityMesh& m, Scratch& s, const Point3& p0, const SetQuality& old, std::size_t worst,
+                   const SlideConstraint* slide, Point3& best_p);
+
+/// The cheaper search after a split: only the mean ideal apex, at the first two steps.
+bool split_position(const QualityMesh& m, Scratch& s, const Point3& p0, const SetQuality& old, Point3& best_p);
 
 }  // namespace dfn::mesher::quality

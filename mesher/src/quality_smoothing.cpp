@@ -28,10 +28,10 @@ Point3 slide_candidate(const SlidePlane& sp, const Point3& p, Point3 d) {
 
 }  // namespace
 
-double best_position(const QualityMesh& m, Scratch& s, const Point3& p0, double old, std::size_t worst,
-                     const SlideConstraint* slide, Point3& best_p) {
+bool best_position(const QualityMesh& m, Scratch& s, const Point3& p0, const SetQuality& old, std::size_t worst,
+                   const SlideConstraint* slide, Point3& best_p) {
   const std::array<Point3, 3> targets = smoothing_targets(m.nodes, s.moving, worst);
-  double best = old;
+  SetQuality bound = old;  // worst gamma to beat: the best so far; counts: the old ones
   bool found = false;
   for (const Point3& c : targets) {
     for (double step : kMoveSteps) {
@@ -42,22 +42,40 @@ double best_position(const QualityMesh& m, Scratch& s, const Point3& p0, double 
         if (fan_sign(m.nodes, s.fan, slide->plane->axis, p) != slide->sign) continue;
       }
       if (!kernel::is_finite(p) || p == p0) continue;
-      const double q = star_quality(m.nodes, s.moving, p, best);
-      if (q > best) {
-        best = q;
+      const SetQuality q = star_quality(m.nodes, s.moving, p, bound, m.target());
+      if (better(q, bound)) {
+        bound.worst = q.worst;
         best_p = p;
         found = true;
       }
     }
   }
-  if (!found || !slide) return found ? best : -1;
-  // The winner exactly on the plane (rounded once), checked again there.
-  const auto lifted = kernel::lift_onto_plane(slide->plane->plane, slide->plane->axis, best_p);
-  if (!lifted || *lifted == p0 || fan_sign(m.nodes, s.fan, slide->plane->axis, *lifted) != slide->sign) return -1;
-  const double q = star_quality(m.nodes, s.moving, *lifted, old);
-  if (!(q > old)) return -1;
-  best_p = *lifted;
-  return q;
+  if (!found) return false;
+  if (slide) {
+    // The winner exactly on the plane (rounded once), checked again there.
+    const auto lifted = kernel::lift_onto_plane(slide->plane->plane, slide->plane->axis, best_p);
+    if (!lifted || *lifted == p0 || fan_sign(m.nodes, s.fan, slide->plane->axis, *lifted) != slide->sign) return false;
+    best_p = *lifted;
+  }
+  return better(star_quality(m.nodes, s.moving, best_p, old, m.target(), &s.gammas), old);
+}
+
+bool split_position(const QualityMesh& m, Scratch& s, const Point3& p0, const SetQuality& old, Point3& best_p) {
+  const Point3 c = smoothing_targets(m.nodes, s.moving, 0)[1];
+  SetQuality bound = old;
+  bool found = false;
+  for (int k = 0; k < 2; ++k) {
+    const double step = kMoveSteps[k];
+    const Point3 p{p0.x + step * (c.x - p0.x), p0.y + step * (c.y - p0.y), p0.z + step * (c.z - p0.z)};
+    if (!kernel::is_finite(p) || p == p0) continue;
+    const SetQuality q = star_quality(m.nodes, s.moving, p, bound, m.target());
+    if (better(q, bound)) {
+      bound.worst = q.worst;
+      best_p = p;
+      found = true;
+    }
+  }
+  return found && better(star_quality(m.nodes, s.moving, best_p, old, m.target(), &s.gammas), old);
 }
 
 Outcome move_node(QualityMesh& m, Node v, Scratch& s) {
@@ -81,13 +99,14 @@ Outcome move_node(QualityMesh& m, Node v, Scratch& s) {
     const Tet& t = m.tet(u);
     s.moving.add(t, int(std::find(t.begin(), t.end(), v) - t.begin()));
   }
-  const double old = m.gamma(s.star.front());
+  SetQuality old;
+  for (Local u : s.star) old.add(m.gamma(u), m.target());
   const Point3 p0 = m.nodes[std::size_t(v)];
   Point3 p;
-  if (best_position(m, s, p0, old, 0, vd.mobility == Mobility::Sliding ? &slide : nullptr, p) < 0)
+  if (!best_position(m, s, p0, old, 0, vd.mobility == Mobility::Sliding ? &slide : nullptr, p))
     return Outcome::Rejected;
   m.nodes[std::size_t(v)] = p;
-  star_quality(m.nodes, s.moving, p, -1, &s.gammas);
+  s.moved = v;
   s.touched.clear();
   for (std::size_t k = 0; k < s.star.size(); ++k) {
     m.set_gamma(s.star[k], s.gammas[k]);

@@ -1,5 +1,5 @@
 // The quality pass's sliver removal by a new node: an edge inside one coarse element split,
-// its new node placed by the smoothing search. See quality_ops.h for the acceptance rule.
+// its new node placed by a short smoothing search. See quality_ops.h for the acceptance rule.
 #include <algorithm>
 
 #include "quality_ops.h"
@@ -9,10 +9,11 @@ namespace dfn::mesher::quality {
 
 Outcome split_edge(QualityMesh& m, Local t, int i, int j, Scratch& s) {
   const Node a = m.tet(t)[std::size_t(i)], b = m.tet(t)[std::size_t(j)];
+  if (!s.failed_splits.insert(edge_key(a, b)).second) return Outcome::NotApplicable;  // tried this sweep
   if (m.edge_constrained(a, b)) return Outcome::NotApplicable;
   if (!edge_ring(m, a, b, m.coarse(t), kMaxSplitRing, s)) return Outcome::NotApplicable;
-  double old = 1;
-  for (Local u : s.ring) old = std::min(old, m.gamma(u));
+  SetQuality old;
+  for (Local u : s.ring) old.add(m.gamma(u), m.target());
   // Each ring tetrahedron cut in two: the new node (not created yet) in a's slot, then in b's.
   s.moving.clear();
   for (Local u : s.ring) {
@@ -25,17 +26,20 @@ Outcome split_edge(QualityMesh& m, Local t, int i, int j, Scratch& s) {
   const Point3& pa = m.nodes[std::size_t(a)];
   const Point3& pb = m.nodes[std::size_t(b)];
   const Point3 mid{(pa.x + pb.x) / 2, (pa.y + pb.y) / 2, (pa.z + pb.z) / 2};
-  // The midpoint first; the search then starts from it, its worst tetrahedron as `worst`.
-  double best = star_quality(m.nodes, s.moving, mid, -1, &s.gammas);
-  if (best < 0) return Outcome::Rejected;
-  const std::size_t worst = std::size_t(std::min_element(s.gammas.begin(), s.gammas.end()) - s.gammas.begin());
+  // The midpoint, then the search from it; the better.
+  const SetQuality at_mid = star_quality(m.nodes, s.moving, mid, old, m.target(), &s.gammas);
+  if (at_mid.worst < 0) return Outcome::Rejected;
   Point3 p = mid;
+  SetQuality bound = old;
+  if (better(at_mid, old)) bound.worst = at_mid.worst;
   Point3 moved;
-  if (const double q = best_position(m, s, mid, best, worst, nullptr, moved); q > best) {
-    best = q;
+  if (split_position(m, s, mid, bound, moved)) {
     p = moved;
+  } else if (!better(at_mid, old)) {
+    return Outcome::Rejected;
+  } else {
+    star_quality(m.nodes, s.moving, mid, old, m.target(), &s.gammas);
   }
-  if (!(best > old)) return Outcome::Rejected;
   const Node n = m.add_node(p);
   s.new_tets.clear();
   for (std::size_t k = 0; k < s.moving.size(); ++k) {
@@ -43,7 +47,6 @@ Outcome split_edge(QualityMesh& m, Local t, int i, int j, Scratch& s) {
     x[s.moving.slot[k]] = n;
     s.new_tets.push_back(x);
   }
-  star_quality(m.nodes, s.moving, p, -1, &s.gammas);
   replace(m, s.ring.data(), s.ring.data() + s.ring.size(), s.new_tets, s.gammas, m.coarse(t), s);
   return Outcome::Accepted;
 }

@@ -70,8 +70,7 @@ Json to_json(const QualityPassReport& r) {
           {"after", {{"min", r.gamma_min_after}, {"mean", r.gamma_mean_after},
                      {"below_target", r.below_target_after}, {"below_0.1", r.below_0_1_after}}},
           {"operations", {{"flip_2_3", to_json(r.flips_2_3)}, {"flip_3_2", to_json(r.flips_3_2)},
-                          {"flip_4_4", to_json(r.flips_4_4)}, {"edge_removal_5_to_7", to_json(r.edge_removals)},
-                          {"smoothing", to_json(r.smoothing)}, {"fracture_sliding", to_json(r.fracture_sliding)},
+                          {"flip_4_4", to_json(r.flips_4_4)},                           {"smoothing", to_json(r.smoothing)}, {"fracture_sliding", to_json(r.fracture_sliding)},
                           {"face_sliding", to_json(r.face_sliding)}, {"edge_split", to_json(r.edge_splits)}}}};
 }
 

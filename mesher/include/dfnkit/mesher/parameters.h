@@ -68,8 +68,10 @@ struct Parameters {
   /// (each visits each of them once; a sweep after the first only visits those near a change).
   int optimize_passes = 3;
   /// Dimensionless (Gmsh gamma): tetrahedra below it, and their neighbourhoods, are worked on
-  /// by the quality pass.
-  double optimize_gamma = 0.3;
+  /// by the quality pass, and no operation may add tetrahedra below it. 0.1, the threshold of
+  /// the goals (issue 10: at most 1 % below 0.1): 0.3 also raises the mean but costs about
+  /// four times as much on thesis Table 4.2 (docs/benchmarks.md).
+  double optimize_gamma = 0.1;
   /// Called with a short line at each stage and after each fracture (may be empty).
   std::function<void(const std::string&)> progress;
 };

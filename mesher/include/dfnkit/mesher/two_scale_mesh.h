@@ -86,7 +86,7 @@ struct QualityPassReport {
   std::size_t below_target_before = 0, below_target_after = 0, below_0_1_before = 0, below_0_1_after = 0;
   std::size_t region_tetrahedra = 0;  ///< the working region: tetrahedra near those below target
   std::size_t passes_run = 0;         ///< sweeps that found work
-  OperationCount flips_2_3, flips_3_2, flips_4_4, edge_removals;  ///< edge removals: rings of 5 and more
+  OperationCount flips_2_3, flips_3_2, flips_4_4;
   OperationCount smoothing, fracture_sliding, face_sliding, edge_splits;
   double seconds_quality = 0;  ///< wall seconds of the step
 };
