@@ -61,6 +61,17 @@ struct Parameters {
   /// Quality refinement inside polyhedra (TetGen -q with interior points only); the cone
   /// tilings are then not tried.
   bool quality = false;
+  /// The quality pass after the volume mesh (improve_quality, docs/mesher.md): flips,
+  /// smoothing, sliding and sliver splits where gamma is below optimize_gamma. On by default.
+  bool optimize = true;
+  /// Count: the most sweeps the quality pass makes over its tetrahedra below optimize_gamma
+  /// (each visits each of them once; a sweep after the first only visits those near a change).
+  int optimize_passes = 3;
+  /// Dimensionless (Gmsh gamma): tetrahedra below it, and their neighbourhoods, are worked on
+  /// by the quality pass, and no operation may add tetrahedra below it. 0.1, the threshold of
+  /// the goals (issue 10: at most 1 % below 0.1): 0.3 also raises the mean but costs about
+  /// four times as much on thesis Table 4.2 (docs/benchmarks.md).
+  double optimize_gamma = 0.1;
   /// Called with a short line at each stage and after each fracture (may be empty).
   std::function<void(const std::string&)> progress;
 };
