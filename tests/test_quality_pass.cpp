@@ -101,7 +101,7 @@ std::vector<Point3> bipyramid(double h) {
 
 }  // namespace
 
-TEST_CASE("quality_pass: a 2-3 flip of two flat tetrahedra is taken") {
+TEST_CASE("a 2-3 flip of two flat tetrahedra is taken") {
   // h = 0.1: the two tetrahedra on the triangle have gamma 0.24, the three around d-e 0.34.
   auto s = hand_state(bipyramid(0.1), {{0, 1, 2, 3}, {0, 2, 1, 4}});
   const auto g = gammas(s);
@@ -113,7 +113,7 @@ TEST_CASE("quality_pass: a 2-3 flip of two flat tetrahedra is taken") {
   CHECK(worst(m) > std::min(g[0], g[1]));
 }
 
-TEST_CASE("quality_pass: a 2-3 flip across a constrained face is refused") {
+TEST_CASE("a 2-3 flip across a constrained face is refused") {
   auto s = hand_state(bipyramid(0.1), {{0, 1, 2, 3}, {0, 2, 1, 4}});
   add_fracture(s, {{0, 1, 2}});
   const auto g = gammas(s);
@@ -133,7 +133,7 @@ TEST_CASE("quality_pass: a 2-3 flip across a constrained face is refused") {
   CHECK(r.gamma_min_after >= r.gamma_min_before);
 }
 
-TEST_CASE("quality_pass: a 2-3 flip that would not improve gamma, or between coarse elements, is not taken") {
+TEST_CASE("a 2-3 flip that would not improve gamma, or between coarse elements, is not taken") {
   // h = 0.5: two good tetrahedra (0.82) against three at 0.61.
   auto s = hand_state(bipyramid(0.5), {{0, 1, 2, 3}, {0, 2, 1, 4}});
   auto g = gammas(s);
@@ -150,7 +150,7 @@ TEST_CASE("quality_pass: a 2-3 flip that would not improve gamma, or between coa
   CHECK(quality::flip_2_3(m, 0, 3, scratch) == Outcome::NotApplicable);
 }
 
-TEST_CASE("quality_pass: a 3-2 flip of three needles around a long edge is taken") {
+TEST_CASE("a 3-2 flip of three needles around a long edge is taken") {
   // h = 1.2: three tetrahedra around d-e at gamma 0.27, two on the triangle at 0.84.
   auto s = hand_state(bipyramid(1.2), {{0, 1, 3, 4}, {1, 2, 3, 4}, {2, 0, 3, 4}});
   const auto g = gammas(s);
@@ -181,7 +181,7 @@ TwoScaleState cone_star(Point3 p) {
 
 }  // namespace
 
-TEST_CASE("quality_pass: smoothing moves a free node off a face, keeps every tetrahedron positive") {
+TEST_CASE("smoothing moves a free node off a face, keeps every tetrahedron positive") {
   auto s = cone_star({0.2, 0.2, 0.01});
   const auto g = gammas(s);
   QualityMesh m(s, g, 0.3);
@@ -195,7 +195,7 @@ TEST_CASE("quality_pass: smoothing moves a free node off a face, keeps every tet
   CHECK(s.mesh.nodes[4] != Point3{0.2, 0.2, 0.01});
 }
 
-TEST_CASE("quality_pass: a move that would invert a tetrahedron is refused") {
+TEST_CASE("a move that would invert a tetrahedron is refused") {
   auto s = cone_star({0.2, 0.2, 0.2});
   const auto g = gammas(s);
   QualityMesh m(s, g, 1.0);
@@ -213,7 +213,7 @@ TEST_CASE("quality_pass: a move that would invert a tetrahedron is refused") {
   CHECK(quality::star_quality(m.nodes, scratch.moving, {0.2, 0.2, 0.2}, anything, 1.0).worst > 0);
 }
 
-TEST_CASE("quality_pass: a node at the best place of its star is not moved") {
+TEST_CASE("a node at the best place of its star is not moved") {
   // The centroid of the corners: every target step gives no better worst gamma.
   auto s = cone_star({0.25, 0.25, 0.25});
   const auto g = gammas(s);
@@ -279,7 +279,7 @@ Fan hex_fan(double cu, double cv, double cw) {
 
 }  // namespace
 
-TEST_CASE("quality_pass: a fracture node slides within the fracture's plane, its fan unfolded") {
+TEST_CASE("a fracture node slides within the fracture's plane, its fan unfolded") {
   // The centre off-centre in the plane and 1e-3 off it (as a TolDist snap leaves it).
   Fan f = hex_fan(0.6, 0.3, 1e-3);
   TwoScaleState& s = f.state;
@@ -306,7 +306,7 @@ TEST_CASE("quality_pass: a fracture node slides within the fracture's plane, its
   }
 }
 
-TEST_CASE("quality_pass: a node on two fractures, or on the border of one, does not move") {
+TEST_CASE("a node on two fractures, or on the border of one, does not move") {
   Fan f = hex_fan(0.6, 0.3, 0);
   // A second fracture through the centre: the centre is on two constraints.
   add_fracture(f.state, {{0, 7, 1}}, {{-9, -9, -9}, {9, -9, -9}, {0, 9, 9}});
@@ -317,7 +317,7 @@ TEST_CASE("quality_pass: a node on two fractures, or on the border of one, does 
   CHECK(quality::move_node(m, 0, scratch) == Outcome::NotApplicable);
 }
 
-TEST_CASE("quality_pass: the long interior edge of three needles is split, its new node placed") {
+TEST_CASE("the long interior edge of three needles is split, its new node placed") {
   // h = 1.2: the three tetrahedra around d-e have gamma 0.27; cut at the midpoint of d-e
   // (the triangle's centroid) the six halves have 0.44.
   auto s = hand_state(bipyramid(1.2), {{0, 1, 3, 4}, {1, 2, 3, 4}, {2, 0, 3, 4}});
@@ -337,7 +337,7 @@ TEST_CASE("quality_pass: the long interior edge of three needles is split, its n
   CHECK(s.tets.size() == 6);
 }
 
-TEST_CASE("quality_pass: an edge of a constrained triangle is not split, nor one between coarse elements") {
+TEST_CASE("an edge of a constrained triangle is not split, nor one between coarse elements") {
   auto s = hand_state(bipyramid(1.2), {{0, 1, 3, 4}, {1, 2, 3, 4}, {2, 0, 3, 4}});
   add_fracture(s, {{0, 3, 4}}, {{0, 0, -5}, {0.5, std::sqrt(3.0) / 6, -5}, {0.5, std::sqrt(3.0) / 6, 5}, {0, 0, 5}});
   auto g = gammas(s);
@@ -445,7 +445,7 @@ io::FractureList berre_list(const std::string& csv) {
 
 }  // namespace
 
-TEST_CASE("quality_pass: Berre case 3 in a prism box at the thesis' tolerances, pass on and off") {
+TEST_CASE("Berre case 3 in a prism box at the thesis' tolerances, pass on and off") {
   const io::Mesh coarse = box(io::CellType::Prism, {5, 11, 5}, {0, 0, 0}, {1, 2.25, 1});
   const auto list = berre_list("case3.csv");
   Parameters p;
@@ -456,7 +456,7 @@ TEST_CASE("quality_pass: Berre case 3 in a prism box at the thesis' tolerances, 
   CHECK(r.on.stats.gamma_min_after > r.on.stats.gamma_min_before);  // this one it improves
 }
 
-TEST_CASE("quality_pass: Berre case 2 in a tetrahedral box, recovered, pass on and off") {
+TEST_CASE("Berre case 2 in a tetrahedral box, recovered, pass on and off") {
   const io::Mesh coarse = box(io::CellType::Tetrahedron, {3, 4, 5}, {0, 0, 0}, {1, 1, 1});
   const auto list = berre_list("case2.csv");
   Parameters p;
@@ -465,7 +465,7 @@ TEST_CASE("quality_pass: Berre case 2 in a tetrahedral box, recovered, pass on a
   check_pass(coarse, list, r, p.tol_dist, p.tol_angle);
 }
 
-TEST_CASE("quality_pass: Berre case 1 in a pyramid box, extended, pass on and off") {
+TEST_CASE("Berre case 1 in a pyramid box, extended, pass on and off") {
   const io::Mesh coarse = box(io::CellType::Pyramid, {3, 2, 4}, {0, 0, 0}, {100, 100, 100});
   auto list = berre_list("case1.csv");
   for (auto& f : list.fractures) f.limit = io::FractureLimit::Extended;
@@ -475,7 +475,7 @@ TEST_CASE("quality_pass: Berre case 1 in a pyramid box, extended, pass on and of
   check_pass(coarse, list, r, p.tol_dist, p.tol_angle);
 }
 
-TEST_CASE("quality_pass: the pass off leaves the mesh as the volume stage made it") {
+TEST_CASE("the pass off leaves the mesh as the volume stage made it") {
   const io::Mesh coarse = box(io::CellType::Hexahedron, {3, 3, 3}, {0, 0, 0}, {1, 1, 1});
   const auto list = berre_list("case2.csv");
   Parameters p;
@@ -508,7 +508,7 @@ Point3 normalized(Point3 p) {
 
 }  // namespace
 
-TEST_CASE("quality_pass: on random networks in random small boxes the pass keeps the mesh valid and never lowers gamma min") {
+TEST_CASE("on random networks in random small boxes the pass keeps the mesh valid and never lowers gamma min") {
   rc::prop("valid, same constrained triangles, gamma min no lower", [] {
     const io::CellType types[4] = {io::CellType::Hexahedron, io::CellType::Tetrahedron, io::CellType::Prism,
                                    io::CellType::Pyramid};
