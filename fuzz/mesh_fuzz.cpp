@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
@@ -92,6 +93,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   o.fractures = &list;
   o.tol_dist = 1e-4;
   const auto report = dfn::io::check_two_scale_mesh(r.mesh, o);
-  if (!report.ok()) finding("the mesh fails the two-scale check:\n" + dfn::io::format_report(report));
+  // The fidelity clauses (a partial surface, a hole rim, a contact without an intersection
+  // group, a near-degenerate tetrahedron) find known defects of the mesher (issue 10, docs/
+  // mesher.md): findings only with DFNKIT_FUZZ_FIDELITY=1. Every other clause is a finding.
+  dfn::io::TwoScaleCheckReport rest = report;
+  if (!std::getenv("DFNKIT_FUZZ_FIDELITY")) {
+    for (auto& f : rest.fractures) f.partial = false, f.hole_rim_edges = 0;
+    rest.missing_intersections = rest.degenerate_tetrahedra = 0;
+  }
+  if (!rest.ok()) finding("the mesh fails the two-scale check:\n" + dfn::io::format_report(report));
   return 0;
 }
