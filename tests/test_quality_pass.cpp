@@ -15,6 +15,7 @@
 #include "dfnkit/kernel/plane_lift.h"
 #include "dfnkit/kernel/quality.h"
 #include "dfnkit/mesher/two_scale_mesh.h"
+#include "support/random_fracture.h"
 #include "quality_ops.h"
 #include "two_scale_steps.h"
 
@@ -505,24 +506,6 @@ TEST_CASE("the pass off leaves the mesh as the volume stage made it") {
   CHECK(b.stats.gamma_min_after == b.stats.gamma_min_before);
 }
 
-namespace {
-
-std::vector<Point3> random_polygon(int corners, Point3 centre, Point3 u, Point3 v, double ru, double rv, double phase) {
-  std::vector<Point3> p;
-  for (int k = 0; k < corners; ++k) {
-    const double t = phase + 2 * M_PI * k / corners;
-    const double a = ru * std::cos(t), b = rv * std::sin(t);
-    p.push_back({centre.x + a * u.x + b * v.x, centre.y + a * u.y + b * v.y, centre.z + a * u.z + b * v.z});
-  }
-  return p;
-}
-
-Point3 normalized(Point3 p) {
-  const double l = kernel::norm_inexact(p);
-  return {p.x / l, p.y / l, p.z / l};
-}
-
-}  // namespace
 
 TEST_CASE("on random networks in random small boxes the pass keeps the mesh valid and never lowers gamma min") {
   rc::prop("valid, same constrained triangles, gamma min no lower", [] {
@@ -533,23 +516,7 @@ TEST_CASE("on random networks in random small boxes the pass keeps the mesh vali
     const io::Mesh coarse = box(type, cells, {0, 0, 0}, {1, 1, 1});
     io::FractureList list;
     const int nf = *rc::gen::inRange(1, 5);
-    for (int i = 0; i < nf; ++i) {
-      auto coord = [] { return *rc::gen::inRange(0, 1000) / 1000.0; };
-      const Point3 c{coord(), coord(), coord()};
-      Point3 n{coord() - 0.5, coord() - 0.5, coord() - 0.5};
-      if (kernel::norm_inexact(n) < 0.05) n = {0, 0, 1};
-      n = normalized(n);
-      const Point3 seed = std::abs(n.x) < 0.9 ? Point3{1, 0, 0} : Point3{0, 1, 0};
-      const Point3 u = normalized(kernel::cross_inexact(n, seed));
-      const Point3 v = kernel::cross_inexact(n, u);
-      io::FractureSpec s;
-      s.index = i;
-      s.material_id = 100 + i;
-      s.limit = *rc::gen::element(io::FractureLimit::Extended, io::FractureLimit::Truncated,
-                                  io::FractureLimit::Recovered);
-      s.corners = random_polygon(*rc::gen::inRange(3, 7), c, u, v, 0.1 + coord(), 0.1 + coord(), coord() * 6);
-      list.fractures.push_back(s);
-    }
+    for (int i = 0; i < nf; ++i) list.fractures.push_back(test::random_fracture(i));
     Parameters p;
     p.tol_angle = 0;  // as the pipeline's own property: TolDist snapping only
     PassRun r;

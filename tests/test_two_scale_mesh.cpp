@@ -145,27 +145,10 @@ TEST_CASE("stats are JSON with the stages, counts and the quality histogram") {
 
 #include <rapidcheck/catch.h>
 
+#include "support/random_fracture.h"
+
 #include <set>
 
-namespace {
-
-// A random convex polygon: 3 to 6 corners on an ellipse in a random plane through the box.
-std::vector<Point3> random_polygon(int corners, Point3 centre, Point3 u, Point3 v, double ru, double rv, double phase) {
-  std::vector<Point3> p;
-  for (int k = 0; k < corners; ++k) {
-    const double t = phase + 2 * M_PI * k / corners;
-    const double a = ru * std::cos(t), b = rv * std::sin(t);
-    p.push_back({centre.x + a * u.x + b * v.x, centre.y + a * u.y + b * v.y, centre.z + a * u.z + b * v.z});
-  }
-  return p;
-}
-
-Point3 normalized(Point3 p) {
-  const double l = kernel::norm_inexact(p);
-  return {p.x / l, p.y / l, p.z / l};
-}
-
-}  // namespace
 
 TEST_CASE("random networks in random small boxes are valid by the two-scale check, or refused by name") {
   static int runs = 0, refused = 0, fidelity_defects = 0;
@@ -178,22 +161,7 @@ TEST_CASE("random networks in random small boxes are valid by the two-scale chec
     const io::Mesh coarse = box(types[type_pick], nx, ny, nz);
     io::FractureList list;
     const int nf = *rc::gen::inRange(1, 7);  // 1 to 6 fractures
-    for (int i = 0; i < nf; ++i) {
-      auto coord = [] { return *rc::gen::inRange(0, 1000) / 1000.0; };
-      const Point3 c{coord(), coord(), coord()};
-      Point3 n{coord() - 0.5, coord() - 0.5, coord() - 0.5};
-      if (kernel::norm_inexact(n) < 0.05) n = {0, 0, 1};
-      n = normalized(n);
-      const Point3 seed = std::abs(n.x) < 0.9 ? Point3{1, 0, 0} : Point3{0, 1, 0};
-      const Point3 u = normalized(kernel::cross_inexact(n, seed));
-      const Point3 v = kernel::cross_inexact(n, u);
-      const double ru = 0.1 + coord(), rv = 0.1 + coord();
-      const int k = *rc::gen::inRange(3, 7);
-      const auto limit =
-          *rc::gen::element(io::FractureLimit::Extended, io::FractureLimit::Truncated, io::FractureLimit::Recovered);
-      io::FractureSpec s = spec(i, random_polygon(k, c, u, v, ru, rv, coord() * 6), limit);
-      list.fractures.push_back(s);
-    }
+    for (int i = 0; i < nf; ++i) list.fractures.push_back(test::random_fracture(i));
     ++runs;
     TwoScaleResult r;
     // TolAngle 0: TolAngle snaps move points along their ribs by amounts no tolerance bounds

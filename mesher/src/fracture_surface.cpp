@@ -105,34 +105,28 @@ std::vector<Index> add_to_surface(SkeletonMesh& m, Fracture& f, const Polyhedron
   return new_faces;
 }
 
-// Is every rib of polyhedron p's youngest shell used by exactly two of its faces? Snapping can
-// pinch a polyhedron so that its shell meets itself along a rib, which no volume mesher
-// accepts as the boundary of one solid.
-bool is_manifold_shell(const SkeletonMesh& m, Index p) {
+// What snapping can do to a new polyhedron's shell that no volume mesher accepts as the
+// boundary of one solid: own both sides of a face (a fin inside it), or use a rib other than
+// exactly twice (a pinch: the shell meets itself along the rib).
+enum class ShellFlaw { None, WrapsFace, Pinched };
+
+ShellFlaw shell_flaw(const SkeletonMesh& m, Index p) {
   std::vector<OrientedFace> shell;
   m.youngest_shell(p, shell);
   std::vector<Index> ribs;
   for (OrientedFace o : shell) {
     const Face& fc = m.face(face_of(o));
+    if (fc.polyhedra[0] == fc.polyhedra[1]) return ShellFlaw::WrapsFace;
     for (int k = 0; k < fc.corner_count(); ++k) ribs.push_back(fc.ribs[k]);
   }
   std::sort(ribs.begin(), ribs.end());
   for (std::size_t i = 0; i < ribs.size();) {
     std::size_t j = i;
     while (j < ribs.size() && ribs[j] == ribs[i]) ++j;
-    if (j - i != 2) return false;
+    if (j - i != 2) return ShellFlaw::Pinched;
     i = j;
   }
-  return true;
-}
-
-// Does polyhedron p own both sides of a face of its shell (a fin inside it)?
-bool wraps_a_face(const SkeletonMesh& m, Index p) {
-  std::vector<OrientedFace> shell;
-  m.youngest_shell(p, shell);
-  for (OrientedFace o : shell)
-    if (m.face(face_of(o)).polyhedra[0] == m.face(face_of(o)).polyhedra[1]) return true;
-  return false;
+  return ShellFlaw::None;
 }
 
 // The polyhedra on both sides of the new surface (Algorithm 3.1.1), replacing the one cut.
@@ -169,14 +163,15 @@ void split_polyhedron(SkeletonMesh& m, Fracture& f, Scratch& s, Index P, const s
   // A pinch is refused only while another attempt can avoid it; the last one keeps it (the
   // volume stage meshes such a shell when it can, or names the fracture).
   const bool can_retry = s.backoff && !s.backoff->final();
-  for (Index p : made)
-    if (wraps_a_face(m, p))
+  for (Index p : made) {
+    const ShellFlaw flaw = shell_flaw(m, p);
+    if (flaw == ShellFlaw::WrapsFace)
       refuse("after snapping, a polyhedron in coarse element " + std::to_string(coarse) +
              " lies on both sides of one face; lower TolDist or TolAngle");
-  for (Index p : made)
-    if (can_retry && !is_manifold_shell(m, p))
+    if (flaw == ShellFlaw::Pinched && can_retry)
       refuse("after snapping, a polyhedron in coarse element " + std::to_string(coarse) +
              " touches itself along an edge; lower TolDist or TolAngle");
+  }
 }
 
 // A part of the cut alone would not separate its polyhedron: all of it is left out (a hole).

@@ -134,16 +134,22 @@ void decide_intersection_points(SkeletonMesh& m, const kernel::PlaneClassifier& 
     // tolerance: a point that close cannot be told apart from the end by the double
     // arithmetic of the volume mesher and of readers. It is not a snap (never declined).
     const double floor = kRoundingFloor * kernel::distance_inexact(A, B);
-    const auto forced = kernel::query_rib_snap(plane, A, B, floor);
     const auto snap = kernel::snap_rib_to_plane(plane, A, B, std::max(tol, floor));
     const auto& q = snap.query;
+    const bool a_within = q.source_distance_vs_tol != kernel::Comparison::Larger;
+    const bool b_within = q.target_distance_vs_tol != kernel::Comparison::Larger;
     // An end on the plane (or within the floor) is the point itself; one within TolDist is a
-    // snap, which the back-off may decline.
+    // snap, which the back-off may decline. Which it is needs a second exact query only when
+    // an end is within a TolDist larger than the floor.
+    bool a_forced = a_within, b_forced = b_within;
+    if ((a_within || b_within) && tol > floor) {
+      const auto forced = kernel::query_rib_snap(plane, A, B, floor);
+      a_forced = forced.source_distance_vs_tol != kernel::Comparison::Larger;
+      b_forced = forced.target_distance_vs_tol != kernel::Comparison::Larger;
+    }
     auto allowed = [&](const Point3& p) { return !s.backoff || s.backoff->allows(p); };
-    const bool a_forced = forced.source_distance_vs_tol != kernel::Comparison::Larger;
-    const bool b_forced = forced.target_distance_vs_tol != kernel::Comparison::Larger;
-    const bool a_close = a_forced || (q.source_distance_vs_tol != kernel::Comparison::Larger && allowed(A));
-    const bool b_close = b_forced || (q.target_distance_vs_tol != kernel::Comparison::Larger && allowed(B));
+    const bool a_close = a_forced || (a_within && allowed(A));
+    const bool b_close = b_forced || (b_within && allowed(B));
     Index node = kNone;
     if (a_close && (q.nearer != kernel::NearerEnd::Target || !b_close)) node = a;
     else if (b_close) node = b;

@@ -26,6 +26,18 @@ Point3 slide_candidate(const SlidePlane& sp, const Point3& p, Point3 d) {
   return q;
 }
 
+// Candidate p against the best so far (`bound`, `best_p`, `found`): kept when it beats it.
+void consider(const QualityMesh& m, const Scratch& s, const Point3& p0, const Point3& p, SetQuality& bound,
+              Point3& best_p, bool& found) {
+  if (!kernel::is_finite(p) || p == p0) return;
+  const SetQuality q = star_quality(m.nodes, s.moving, p, bound, m.target());
+  if (better(q, bound)) {
+    bound.worst = q.worst;
+    best_p = p;
+    found = true;
+  }
+}
+
 }  // namespace
 
 bool best_position(const QualityMesh& m, Scratch& s, const Point3& p0, const SetQuality& old, std::size_t worst,
@@ -41,13 +53,7 @@ bool best_position(const QualityMesh& m, Scratch& s, const Point3& p0, const Set
         p = slide_candidate(*slide->plane, p0, d);
         if (fan_sign(m.nodes, s.fan, slide->plane->axis, p) != slide->sign) continue;
       }
-      if (!kernel::is_finite(p) || p == p0) continue;
-      const SetQuality q = star_quality(m.nodes, s.moving, p, bound, m.target());
-      if (better(q, bound)) {
-        bound.worst = q.worst;
-        best_p = p;
-        found = true;
-      }
+      consider(m, s, p0, p, bound, best_p, found);
     }
   }
   if (!found) return false;
@@ -67,13 +73,7 @@ bool split_position(const QualityMesh& m, Scratch& s, const Point3& p0, const Se
   for (int k = 0; k < 2; ++k) {
     const double step = kMoveSteps[k];
     const Point3 p{p0.x + step * (c.x - p0.x), p0.y + step * (c.y - p0.y), p0.z + step * (c.z - p0.z)};
-    if (!kernel::is_finite(p) || p == p0) continue;
-    const SetQuality q = star_quality(m.nodes, s.moving, p, bound, m.target());
-    if (better(q, bound)) {
-      bound.worst = q.worst;
-      best_p = p;
-      found = true;
-    }
+    consider(m, s, p0, p, bound, best_p, found);
   }
   return found && better(star_quality(m.nodes, s.moving, best_p, old, m.target(), &s.gammas), old);
 }
