@@ -7,6 +7,7 @@ find_package(nlohmann_json 3 REQUIRED)
 set(_dfnkit_mesher_sources
   src/skeleton_mesh.cpp
   src/fracture_insertion.cpp
+  src/overlap_checks.cpp
   src/cut_ribs.cpp
   src/intersection_points.cpp
   src/snap_backoff.cpp

@@ -238,6 +238,9 @@ TEST_CASE("a hexahedron cut by a bent surface: two polyhedra, the upper one not 
   const Index f2 = sk.add_face(t2, r2);
   CHECK(sk.rolodex_size(bd) == 2);
   CHECK(sk.rolodex_size(e01) == 3);
+  // Before assembly the new faces have no owners, between faces owned by the old cell: the
+  // order around the rib they share with it contradicts the owners.
+  CHECK(sk.rolodex_disagreement(e01) != kNone);
 
   const Index p0 = sk.assemble_polyhedron(oriented(f1, 0), 0);
   const Index p1 = sk.assemble_polyhedron(oriented(f1, 1), 0);
@@ -259,6 +262,7 @@ TEST_CASE("a hexahedron cut by a bent surface: two polyhedra, the upper one not 
   CHECK_FALSE(sk.polyhedron(p0).convex);
   CHECK(sk.polyhedron(p1).convex);
   require_valid(sk);
+  for (Index r = 0; r < Index(sk.rib_count()); ++r) CHECK(sk.rolodex_disagreement(r) == kNone);
 }
 
 TEST_CASE("bad coarse meshes are refused with the cell named") {

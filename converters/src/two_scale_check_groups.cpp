@@ -3,6 +3,7 @@
 // list (two_scale_check_detail.h).
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <iterator>
 #include <numeric>
@@ -144,9 +145,13 @@ SurfaceTopology surface_topology(const CheckData& d, const Triangles& tris, Frac
 }
 
 // How far a TolAngle snap may have moved a vertex: a snap moves a point along its rib by at
-// most tan(TolAngle) x the rib's length (the mesher's bound), and the rib, or its first
-// piece, is an edge of a tetrahedron or of the surface at the vertex. The longest
-// tetrahedron edge at each node is computed on first use.
+// most tan(TolAngle) x the rib's length (the mesher's bound), and a rib of the skeleton lies
+// in the closure of one coarse element, so its length is at most that element's diameter.
+// Later refinement (other fractures, the volume mesh, the quality pass) may split the rib,
+// so the fine edges at the vertex do not bound it; the coarse elements around it do. An
+// element's diameter is bounded by the diagonal of its fine tetrahedra's box (without coarse
+// ids, by the longest fine edge at the vertex, which is then a weaker check). Both are
+// computed once, on first use.
 class SnapAllowance {
  public:
   explicit SnapAllowance(const CheckData& d) : d_(d) {}
@@ -159,27 +164,50 @@ class SnapAllowance {
           for (int b = 0; b < 3; ++b)
             if (b != a) longest = std::max(longest, dfn::kernel::distance_inexact(d_.P(q[a]), d_.P(q[b])));
     }
-    if (longest_edge_at_.empty()) {
-      longest_edge_at_.assign(d_.fine.node_count(), 0.0);
-      for (std::size_t t = 0; t < d_.tets.size(); ++t) {
-        const i64* n = d_.tet(t);
-        for (int a = 0; a < 4; ++a)
-          for (int b = a + 1; b < 4; ++b) {
-            const double e = dfn::kernel::distance_inexact(d_.P(n[a]), d_.P(n[b]));
-            double& la = longest_edge_at_[std::size_t(n[a])];
-            double& lb = longest_edge_at_[std::size_t(n[b])];
-            la = std::max(la, e);
-            lb = std::max(lb, e);
-          }
-      }
-    }
-    longest = std::max(longest, longest_edge_at_[std::size_t(v)]);
+    if (reach_at_.empty()) prepare();
+    longest = std::max(longest, reach_at_[std::size_t(v)]);
     return 2 * std::tan(std::min(d_.options.tol_angle, 1.4)) * longest;
   }
 
  private:
+  // Per node: the largest diagonal of the coarse elements around it, and the longest
+  // tetrahedron edge at it.
+  void prepare() {
+    using dfn::kernel::Point3;
+    reach_at_.assign(d_.fine.node_count(), 0.0);
+    std::vector<std::array<Point3, 2>> box;  // per coarse id
+    auto grow = [](std::array<Point3, 2>& b, const Point3& p) {
+      b[0] = {std::min(b[0].x, p.x), std::min(b[0].y, p.y), std::min(b[0].z, p.z)};
+      b[1] = {std::max(b[1].x, p.x), std::max(b[1].y, p.y), std::max(b[1].z, p.z)};
+    };
+    const double inf = std::numeric_limits<double>::infinity();
+    for (std::size_t t = 0; t < d_.tets.size(); ++t) {
+      const i64 c = t < d_.coarse_id.size() ? d_.coarse_id[t] : -1;
+      const i64* n = d_.tet(t);
+      if (c >= 0) {
+        if (std::size_t(c) >= box.size()) box.resize(std::size_t(c) + 1, {Point3{inf, inf, inf}, Point3{-inf, -inf, -inf}});
+        for (int a = 0; a < 4; ++a) grow(box[std::size_t(c)], d_.P(n[a]));
+      }
+      for (int a = 0; a < 4; ++a)
+        for (int b = a + 1; b < 4; ++b) {
+          const double e = dfn::kernel::distance_inexact(d_.P(n[a]), d_.P(n[b]));
+          double& la = reach_at_[std::size_t(n[a])];
+          double& lb = reach_at_[std::size_t(n[b])];
+          la = std::max(la, e);
+          lb = std::max(lb, e);
+        }
+    }
+    for (std::size_t t = 0; t < d_.tets.size() && t < d_.coarse_id.size(); ++t) {
+      const i64 c = d_.coarse_id[t];
+      if (c < 0) continue;
+      const double diagonal = dfn::kernel::distance_inexact(box[std::size_t(c)][0], box[std::size_t(c)][1]);
+      const i64* n = d_.tet(t);
+      for (int a = 0; a < 4; ++a) reach_at_[std::size_t(n[a])] = std::max(reach_at_[std::size_t(n[a])], diagonal);
+    }
+  }
+
   const CheckData& d_;
-  std::vector<double> longest_edge_at_;  // per node, the longest tetrahedron edge at it
+  std::vector<double> reach_at_;
 };
 
 // Distances of a surface's vertices to its fracture's plane, against tol_dist and the

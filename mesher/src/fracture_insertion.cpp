@@ -58,6 +58,7 @@ void refuse_folds(const SkeletonMesh& m, const Fracture& f, detail::SnapBackoff&
 
 // One attempt at the fracture, snapping as `backoff` allows.
 void insert_once(SkeletonMesh& m, Fracture& f, const InsertionOptions& options, detail::SnapBackoff& backoff) {
+  const Index first_face = Index(m.face_count()), first_polyhedron = Index(m.polyhedron_count());
   using namespace detail;
   // Thesis 3.2.2-3.2.4 and 3.4: the side of every node, the ribs cut (after splitting the
   // quadrilaterals whose corners alternate sides), the polyhedra the surface goes through.
@@ -87,6 +88,7 @@ void insert_once(SkeletonMesh& m, Fracture& f, const InsertionOptions& options, 
   std::sort(f.surface.begin(), f.surface.end());
   f.surface.erase(std::unique(f.surface.begin(), f.surface.end()), f.surface.end());
   refuse_folds(m, f, backoff);
+  detail::refuse_overlaps(m, f, first_face, first_polyhedron, backoff);
 }
 
 // Attempts in a transaction before the final one: each declines a snap target or breaks a

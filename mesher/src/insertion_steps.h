@@ -12,6 +12,7 @@
 //   fracture_surface.cpp     the cut of a set of polyhedra meshed (Algorithm 3.3.1)
 //   retry_in_tetrahedra.cpp  revert, break down to tetrahedra, retry (3.3.2)
 //   boundary_recovery.cpp    the recovered limit (3.4, Recover Fracture Boundaries)
+//   overlap_checks.cpp       exact checks of the whole attempt: no polyhedra overlap
 
 #include <array>
 #include <cstdint>
@@ -247,5 +248,14 @@ void mesh_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>
 
 /// The recovered limit: the extended surface cut back along the polygon's edges.
 void recover_boundaries(SkeletonMesh& m, Fracture& f, Scratch& s, const InsertionOptions& options);
+
+// --- overlap_checks.cpp: what no single cut's check sees.
+
+/// Refuses the attempt (AttemptRefused, with the snaps to the nodes there blamed) when the
+/// faces it made from `first_face` on, or the shells of the polyhedra it made from
+/// `first_polyhedron` on, overlap: faces around a rib ordered against who owns them, or a
+/// new shell that meets itself. On the final attempt, an error names the fracture.
+void refuse_overlaps(SkeletonMesh& m, const Fracture& f, Index first_face, Index first_polyhedron,
+                     SnapBackoff& backoff);
 
 }  // namespace dfn::mesher::detail

@@ -696,6 +696,26 @@ void SkeletonMesh::commit() {
   journal_.polyhedra_before.clear();
 }
 
+Index SkeletonMesh::rolodex_disagreement(Index r) {
+  const Rib& rb = ribs_[r];
+  if (rb.first_card == kNone) return kNone;
+  if (!rb.rolodex_sorted) sort_rolodex(r);
+  const Card first = ribs_[r].first_card;
+  Card c = first;
+  // Bounded by the ring's size (is_valid checks it is a ring).
+  do {
+    const Card next = card_next_[c];
+    // Between c and next (increasing angle): c's side facing increasing angles and next's
+    // side facing decreasing ones (the convention of assemble_polyhedron).
+    const int side_c = card_aligned(c) ? 0 : 1;
+    const int side_next = card_aligned(next) ? 1 : 0;
+    if (faces_[face_of_card(c)].polyhedra[side_c] != faces_[face_of_card(next)].polyhedra[side_next])
+      return face_of_card(c);
+    c = next;
+  } while (c != first);
+  return kNone;
+}
+
 bool SkeletonMesh::is_valid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;

@@ -216,6 +216,12 @@ class SkeletonMesh {
   /// rolodex rings, polyhedra on both sides of each youngest face and in their shells,
   /// closed shells). Returns false and says what is wrong in `why` on the first failure.
   bool is_valid(std::string* why = nullptr) const;
+  /// Around rib r (its rolodex sorted first), does every side of every face meet, across
+  /// the angle to the next face that way, the same polyhedron on that face's facing side?
+  /// When not, two polyhedra overlap along r (a face lies inside another polyhedron): the
+  /// exact order of the faces contradicts who owns them. Returns a face that disagrees, or
+  /// kNone.
+  Index rolodex_disagreement(Index r);
 
   // --- transactions -------------------------------------------------------------------------
   /// Starts recording changes so that `rollback` can undo them: a fracture's insertion is
