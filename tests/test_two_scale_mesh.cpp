@@ -491,23 +491,13 @@ TEST_CASE("a shell that crashed TetGen: valid, or refused by name") {
 // retry in tetrahedra, a rib that snapping made the exit of more than two cut faces sent the
 // sub-polygon walk round a loop without its start, for ever. The walk is bounded by the cut
 // faces now and such a cut fails (the retry leaves it out, or the run is refused by name).
-// Known defect, hence [!mayfail]: with internal checks on, the skeleton is then found invalid
-// (a face with one polyhedron on both sides, made in the retry in tetrahedra); the release
-// build refuses the run at the volume stage, naming a fracture. docs/mesher.md says so.
-TEST_CASE("Berre case 4 in tetrahedra at the thesis' tolerances: bounded, valid or refused by name", "[!mayfail]") {
-  const io::Mesh coarse = box(io::CellType::Tetrahedron, 10, 10, 10, {-500, 100, -100}, {350, 1500, 500});
-  const io::FractureList list = io::read_fractures(std::string(DFNKIT_TEST_DATA) + "/berre2021/csv/case4.csv");
-  TwoScaleOptions options;
-  options.tol_dist = 5;
-  options.tol_angle = 0.2618;
-  try {
-    const auto r = build_two_scale_mesh(coarse, list, options);
-    const auto report = check_run(coarse, r, list, options.tol_dist, options.tol_angle);
-    INFO(io::format_report(report));
-    CHECK(report.ok());
-  } catch (const kernel::InputError& e) {
-    CHECK_THAT(std::string(e.what()), Catch::Contains("fracture "));
-  }
+// With internal checks on, the skeleton was then found invalid (a face with one polyhedron on
+// both sides, made in the retry in tetrahedra): the retry's polyhedron had been assembled
+// across an overlap that an earlier snap made. Whole attempts are checked for overlaps now
+// (overlap_checks.cpp), and the run meshes every fracture whole.
+TEST_CASE("Berre case 4 in tetrahedra at the thesis' tolerances: bounded, whole, valid") {
+  thesis_tolerances("case4.csv", {-500, 100, -100}, {350, 1500, 500}, {10, 10, 10}, io::CellType::Tetrahedron, 5,
+                    0.2618);
 }
 
 TEST_CASE("fracture areas: a recovered fracture half outside the box is whole with half its area") {
