@@ -7,9 +7,12 @@ find_path(DFNKIT_EXODUS_INCLUDE exodusII.h REQUIRED)
 
 add_library(dfnkit_converters STATIC
   src/atomic_file.cpp
+  src/output_target.cpp
+  src/temporary_files.cpp
   src/base64.cpp
   src/box.cpp
   src/exodus.cpp
+  src/fracture_cleanup.cpp
   src/fracture_csv.cpp
   src/fracture_geo.cpp
   src/fracture_json.cpp

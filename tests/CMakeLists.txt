@@ -41,7 +41,7 @@ find_program(DFNKIT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 # Gmsh's SICN against python3-gmsh.
 target_compile_definitions(test_quality PRIVATE DFNKIT_PYTHON="${DFNKIT_PYTHON}"
                            DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
-foreach(module mesh msh vtu exodus fracture_list box polygon_area)
+foreach(module mesh msh vtu exodus fracture_list fracture_cleanup output_files box polygon_area)
   dfnkit_add_test(${module} dfnkit::converters)
   target_compile_definitions(test_${module} PRIVATE DFNKIT_PYTHON="${DFNKIT_PYTHON}"
                              DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
@@ -61,6 +61,23 @@ target_compile_definitions(test_dfnconvert PRIVATE DFNCONVERT="$<TARGET_FILE:dfn
                            DFNKIT_TEST_DATA="${DFNKIT_TEST_DATA}")
 add_dependencies(test_dfnconvert dfnconvert)
 catch_discover_tests(test_dfnconvert TEST_PREFIX "dfnconvert: ")
+# More command-line tests, one file per concern (support/run_dfnconvert.h runs the tool).
+foreach(_cli outputs inputs)
+  add_executable(test_dfnconvert_${_cli} test_dfnconvert_${_cli}.cpp $<TARGET_OBJECTS:dfnkit_test_main>)
+  target_link_libraries(test_dfnconvert_${_cli} PRIVATE Catch2::Catch2)
+  target_include_directories(test_dfnconvert_${_cli} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_dfnconvert_${_cli} PRIVATE DFNCONVERT="$<TARGET_FILE:dfnconvert>"
+                             DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
+                             DFNKIT_TEST_DATA="${DFNKIT_TEST_DATA}")
+  add_dependencies(test_dfnconvert_${_cli} dfnconvert)
+  catch_discover_tests(test_dfnconvert_${_cli} TEST_PREFIX "dfnconvert: ")
+endforeach()
+
+# Every dfnconvert example of README.md, docs/*.md and the --help texts runs as written.
+add_test(NAME "docs: every dfnconvert example runs as written"
+         COMMAND ${DFNKIT_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/doc_examples.py ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/doc_examples_scratch)
+set_tests_properties("docs: every dfnconvert example runs as written" PROPERTIES TIMEOUT 900)
 
 # Modules being written: each is registered once its test file exists.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_two_scale_check.cpp)

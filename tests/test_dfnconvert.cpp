@@ -408,9 +408,10 @@ TEST_CASE("dfnconvert mesh refuses bad input without writing anything") {
   CHECK(r.code == 1);
   CHECK_THAT(r.out, Catch::Contains("bent.csv:1") && Catch::Contains("off the plane"));
   CHECK_FALSE(fs::exists(out));
+  // Without a coarse mesh the list is read first (its domain would be the box): its error.
   const Run none = run("mesh --fractures " + csv + " -o " + out);
-  CHECK(none.code == 2);
-  CHECK_THAT(none.out, Catch::Contains("no coarse mesh"));
+  CHECK(none.code == 1);
+  CHECK_THAT(none.out, Catch::Contains("off the plane"));
   const Run badbox = run("mesh --box 0,0,0,1,1 --fractures " + csv + " -o " + out);
   CHECK(badbox.code == 2);
   CHECK_FALSE(fs::exists(out));

@@ -52,6 +52,13 @@ CLI::App* add_check_command(CLI::App& app, CheckCommandLine& cli) {
                   "Renumber repeated fracture indices as `mesh --renumber-duplicates` does");
   check->add_flag("--two-scale", cli.two_scale,
                   "Run the two-scale check on the mesh alone (implied by --fractures and --coarse)");
+  check->footer(
+      "Examples:\n"
+      "  dfnconvert check examples/coarse.msh\n"
+      "  dfnconvert mesh --coarse examples/coarse.msh --fractures examples/two_fractures.csv -o check_example.msh\n"
+      "  dfnconvert check check_example.msh --fractures examples/two_fractures.csv --coarse examples/coarse.msh\n"
+      "Default --tol-dist: the JSON configuration's TolDist, else " +
+      default_text(dfn::io::kDefaultCheckTolDist) + ".");
   return check;
 }
 

@@ -31,9 +31,19 @@ struct CheckCommandLine {
 CLI::App* add_check_command(CLI::App& app, CheckCommandLine& cli);
 int run_check(const CheckCommandLine& cli);
 
+// --- info (info_command.cpp) -----------------------------------------------------------------
+struct InfoCommandLine {
+  std::string mesh;
+};
+CLI::App* add_info_command(CLI::App& app, InfoCommandLine& cli);
+int run_info(const InfoCommandLine& cli);
+
 // --- mesh ---------------------------------------------------------------------------------
 struct MeshCommandLine {
   std::string config, coarse, box, cells, cell_type = "hex", fractures, out, limit, names = "dfnkit", stats, format;
+  std::string max_memory;  ///< --max-memory; empty: the available memory
+  double planarity_tol = -1;                 ///< --planarity-tol; -1: the reader's default
+  bool project_to_plane = false, strict = false, allow_no_fractures = false;
   double tol_dist = -1, tol_angle = -1, min_dihedral = -1;  ///< -1: not given
   int pre_refine = -1;                                      ///< -1: not given
   bool binary = false, quality = false, renumber = false, allow_empty = false;

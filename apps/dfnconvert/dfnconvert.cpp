@@ -15,6 +15,7 @@
 #include "commands.h"
 #include "common.h"
 #include "dfnkit/io/parse_error.h"
+#include "dfnkit/io/temporary_files.h"
 #include "dfnkit/kernel/error.h"
 
 #ifndef DFNKIT_VERSION
@@ -46,6 +47,7 @@ int run_reporting_errors(Command command) {
     return command();
   } catch (const dfn::kernel::InputError& e) {
     std::cerr << "dfnconvert: " << e.what() << '\n';
+    if (const std::string hint = hint_for(e.what()); !hint.empty()) std::cerr << "dfnconvert: hint: " << hint << '\n';
     return kBadInput;
   } catch (const dfn::io::FileError& e) {
     std::cerr << "dfnconvert: " << e.what() << '\n';
@@ -66,19 +68,35 @@ int run_reporting_errors(Command command) {
 
 int main(int argc, char** argv) {
   use_huge_pages(argv);
+  dfn::io::remove_temporaries_on_signals();
   CLI::App app{"dfnconvert: convert and check meshes for discrete fracture network models (dfnkit " DFNKIT_VERSION ")"};
   app.set_version_flag("--version", std::string("dfnconvert (dfnkit) ") + DFNKIT_VERSION);
   app.require_subcommand(1);
+  app.fallthrough();  // -q and -v after the subcommand too
+  bool quiet = false, verbose = false;
+  auto* quiet_flag = app.add_flag("-q,--quiet", quiet, "Errors and warnings only: no progress, no summary");
+  app.add_flag("-v,--verbose", verbose, "Every stage of the mesher on its own line, with the seconds since the start")
+      ->excludes(quiet_flag);
   app.footer(
+      "Examples:\n"
+      "  dfnconvert mesh --fractures examples/two_fractures.csv --cells 4,4,4 -o two_fractures.msh\n"
+      "  dfnconvert check two_fractures.msh --fractures examples/two_fractures.csv\n"
+      "  dfnconvert info two_fractures.msh\n"
+      "  dfnconvert convert two_fractures.msh two_fractures.vtu\n"
+      "Run dfnconvert SUBCOMMAND --help for its options and examples.\n\n"
       "Exit codes: 0 success, 1 bad input or a failed check, 2 usage error, 3 internal error.\n"
-      "Messages go to stderr. Output files are written to a temporary name and renamed, so a\n"
-      "failed run never leaves a partial file.");
+      "Messages go to stderr. Output files are written to a temporary name beside the target\n"
+      "and renamed (through a symbolic link: the link stays), so a failed or interrupted run\n"
+      "leaves no partial file; \"-\" is standard output, and devices and FIFOs are written\n"
+      "directly. With several outputs (-o and --stats) none appears unless all were written.");
   ConvertCommandLine convert_cli;
   CheckCommandLine check_cli;
   MeshCommandLine mesh_cli;
+  InfoCommandLine info_cli;
   CLI::App* convert = add_convert_command(app, convert_cli);
   CLI::App* check = add_check_command(app, check_cli);
   CLI::App* mesh = add_mesh_command(app, mesh_cli);
+  CLI::App* info = add_info_command(app, info_cli);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -91,10 +109,12 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kUsage;
   }
+  set_verbosity(quiet ? 0 : verbose ? 2 : 1);
   return run_reporting_errors([&] {
     if (convert->parsed()) return run_convert(convert_cli);
     if (mesh->parsed()) return run_mesh(mesh_cli);
     if (check->parsed()) return run_check(check_cli);
+    if (info->parsed()) return run_info(info_cli);
     return kUsage;
   });
 }

@@ -2,37 +2,136 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <iostream>
 #include <random>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include "dfnkit/io/parse_error.h"
+#include "dfnkit/io/temporary_files.h"
 
 namespace dfn::io {
 
-AtomicOutputFile::AtomicOutputFile(const std::string& path) : path_(path) {
+namespace {
+
+std::string temporary_name(const std::string& target) {
   std::random_device rd;
-  tmp_ = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(rd() % 1000000);
-  out_.open(tmp_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw FileError(path + ": cannot open for writing: " + std::strerror(errno));
+  return target + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(rd() % 1000000);
+}
+
+std::string temporary_directory() {
+  const char* d = std::getenv("TMPDIR");
+  return d && *d ? d : "/tmp";
+}
+
+void flush_standard_output() {
+  std::cout.flush();
+  if (!std::cout) throw FileError("standard output: write failed");
+}
+
+}  // namespace
+
+void test_hold_before_commit(const std::string& tmp) {
+  const char* hold = std::getenv("DFNKIT_TEST_HOLD_OUTPUT");
+  if (!hold) return;
+  std::fprintf(stderr, "holding %s\n", tmp.c_str());
+  std::fflush(stderr);
+  ::sleep(unsigned(std::atoi(hold)));
+}
+
+AtomicOutputFile::AtomicOutputFile(const std::string& path) : path_(path), target_(resolve_output(path)) {
+  if (target_.kind == OutputKind::Stdout) {
+    stream_ = &std::cout;
+    return;
+  }
+  if (target_.kind == OutputKind::Special) {
+    file_.open(target_.path, std::ios::binary);
+  } else {
+    tmp_ = temporary_name(target_.path);
+    registration_ = register_temporary(tmp_);
+    file_.open(tmp_, std::ios::binary | std::ios::trunc);
+  }
+  if (!file_) {
+    const int err = errno;
+    unregister_temporary(registration_);
+    throw FileError(path + ": cannot open for writing: " + std::strerror(err));
+  }
+  stream_ = &file_;
 }
 
 AtomicOutputFile::~AtomicOutputFile() {
-  if (!committed_) {
-    out_.close();
-    std::remove(tmp_.c_str());
-  }
+  if (committed_ || tmp_.empty()) return;
+  file_.close();
+  std::remove(tmp_.c_str());
+  unregister_temporary(registration_);
 }
 
 void AtomicOutputFile::commit() {
-  out_.flush();
-  if (!out_) throw FileError(path_ + ": write failed");
-  out_.close();
-  if (out_.fail()) throw FileError(path_ + ": close failed");
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
-    throw FileError(path_ + ": cannot replace: " + std::strerror(errno));
+  if (target_.kind == OutputKind::Stdout) {
+    flush_standard_output();
+    committed_ = true;
+    return;
+  }
+  file_.flush();
+  if (!file_) throw FileError(path_ + ": write failed");
+  file_.close();
+  if (file_.fail()) throw FileError(path_ + ": close failed");
+  if (target_.kind == OutputKind::File) {
+    test_hold_before_commit(tmp_);
+    if (std::rename(tmp_.c_str(), target_.path.c_str()) != 0)
+      throw FileError(path_ + ": cannot replace: " + std::strerror(errno));
+    unregister_temporary(registration_);
+  }
   committed_ = true;
+}
+
+StagedOutput::StagedOutput(const std::string& path, bool needs_file) : path_(path), target_(resolve_output(path)) {
+  if (target_.kind != OutputKind::File && !needs_file) {
+    write_path_ = target_.path;
+    return;
+  }
+  const bool beside = target_.kind == OutputKind::File;
+  write_path_ = temporary_name(beside ? target_.path : temporary_directory() + "/dfnkit-output");
+  registration_ = register_temporary(write_path_);
+  const int fd = ::open(write_path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    const int err = errno;
+    unregister_temporary(registration_);
+    throw FileError(output_name(path) + ": cannot write " + (beside ? "into its directory" : "a temporary file in " +
+                                                                                             temporary_directory()) +
+                    ": " + std::strerror(err));
+  }
+  ::close(fd);
+  staged_ = true;
+}
+
+StagedOutput::~StagedOutput() {
+  if (!staged_) return;
+  std::remove(write_path_.c_str());
+  unregister_temporary(registration_);
+}
+
+void StagedOutput::commit() {
+  if (!staged_) {
+    if (target_.kind == OutputKind::Stdout) flush_standard_output();
+    return;
+  }
+  if (target_.kind == OutputKind::File) {
+    test_hold_before_commit(write_path_);
+    if (std::rename(write_path_.c_str(), target_.path.c_str()) != 0)
+      throw FileError(path_ + ": cannot replace: " + std::strerror(errno));
+  } else {  // a writer that needed a file, for "-" or a device: copy it there
+    std::ifstream in(write_path_, std::ios::binary);
+    AtomicOutputFile out(path_);
+    out.stream() << in.rdbuf();
+    out.commit();
+    std::remove(write_path_.c_str());
+  }
+  unregister_temporary(registration_);
+  staged_ = false;
 }
 
 }  // namespace dfn::io

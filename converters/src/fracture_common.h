@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,9 +40,14 @@ bool parse_double(std::string_view s, double& out);
 /// kernel's reason. `split_tolerance` > 0 also removes corners within that fraction of the
 /// bounding-box diagonal of the segment between their neighbours (points a .geo writer split
 /// an edge at). `corner_names` (optional) says what each input corner is, e.g. "Point(7)".
-void validate_fracture(FractureSpec& f, const std::vector<int>& corner_lines,
-                       double split_tolerance, const FractureReadOptions& options,
-                       const std::vector<std::string>* corner_names = nullptr);
+/// Returns how far the corners moved when options.project_to_plane projected them onto
+/// their best-fit plane (0: not projected); the reader then adds projected_warning to its list.
+[[nodiscard]] double validate_fracture(FractureSpec& f, const std::vector<int>& corner_lines,
+                                       double split_tolerance, const FractureReadOptions& options,
+                                       const std::vector<std::string>* corner_names = nullptr);
+
+/// "fracture I (FILE:LINE) is not planar: projected ..." for a validate_fracture that moved it.
+std::string projected_warning(const FractureSpec& f, double moved);
 
 /// Fracture indices seen so far, with the line that defined each: a repeated index is an
 /// error unless the options ask to renumber it (renumber_duplicates, after reading).
@@ -54,6 +60,15 @@ class IndexRegistry {
   bool renumber_;
   std::map<int, int> lines_;
 };
+
+/// Warnings for duplicate fractures (the same corners as an earlier one, in any order).
+void warn_about_fractures(FractureList& list);
+
+/// The corners of a nearly planar polygon moved onto its best-fit plane (Newell normal
+/// through the centroid), when all lie within `tolerance` x diameter of it; else nullopt.
+/// `moved` gets the largest move.
+std::optional<std::vector<Point3>> project_onto_best_fit_plane(const std::vector<Point3>& corners, double tolerance,
+                                                              double& moved);
 
 /// Later repetitions of an index get the smallest index the list does not use.
 void renumber_duplicates(FractureList& list);

@@ -110,7 +110,8 @@ FractureList parse_fractures_csv(std::string_view text, const std::string& file,
     }
     FractureSpec f = fracture_row(values, index, what, file, line, options);
     registry.add(f);
-    validate_fracture(f, {}, 0, options);
+    if (const double moved = validate_fracture(f, {}, 0, options); moved > 0)
+      out.warnings.push_back(projected_warning(f, moved));
     out.fractures.push_back(std::move(f));
   }
   return out;

@@ -482,7 +482,8 @@ class Parser : ExpressionParser {
     return index;
   }
 
-  FractureSpec fracture(const GeoSurface& s, int index, IndexRegistry& registry) const {
+  FractureSpec fracture(const GeoSurface& s, int index, IndexRegistry& registry,
+                        std::vector<std::string>& warnings) const {
     FractureSpec f;
     f.index = index;
     f.limit = options_.limit_for(FractureFormat::Geo);
@@ -500,7 +501,8 @@ class Parser : ExpressionParser {
       f.corners.push_back(points_.at(id).p);
       names.push_back("Point(" + std::to_string(id) + ")");
     }
-    validate_fracture(f, {}, options_.geo_split_tolerance, options_, &names);
+    if (const double moved = validate_fracture(f, {}, options_.geo_split_tolerance, options_, &names); moved > 0)
+      warnings.push_back(projected_warning(f, moved));
     return f;
   }
 
@@ -518,7 +520,8 @@ class Parser : ExpressionParser {
     IndexRegistry registry(options_);
     for (std::size_t k = 0; k < chosen.size(); ++k) {
       const GeoSurface& s = surfaces_[surface_index_.at(chosen[k].surface)];
-      out.fractures.push_back(fracture(s, name_index.empty() ? int(k) : int(name_index[k]), registry));
+      out.fractures.push_back(
+          fracture(s, name_index.empty() ? int(k) : int(name_index[k]), registry, out.warnings));
     }
     return out;
   }

@@ -325,6 +325,18 @@ class JsonReader {
     ignored_.emplace_back(line(pointer), std::move(name));
   }
 
+  /// Each ignored key once, with the line of its first occurrence, in file order.
+  std::vector<std::pair<int, std::string>> ignored_with_lines() const {
+    std::vector<std::pair<int, std::string>> sorted = ignored_;
+    std::stable_sort(sorted.begin(), sorted.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<std::pair<int, std::string>> out;
+    std::set<std::string> seen;
+    for (const auto& [l, name] : sorted)
+      if (seen.insert(name).second) out.emplace_back(l, name);
+    return out;
+  }
+
   std::vector<std::string> ignored_keys() const {
     std::vector<std::pair<int, std::string>> sorted = ignored_;
     std::stable_sort(sorted.begin(), sorted.end(),
@@ -539,7 +551,8 @@ void read_config_fractures(DfnConfig& cfg, JsonReader& r, const json& list, cons
     const std::vector<int> corner_lines = read_corners(r, fj, fp, "Nodes", f);
     for (const auto& [key, value] : fj.items())
       if (!known.count(key)) r.ignore(fp + "/" + key, "Fractures[]." + key);
-    validate_fracture(f, corner_lines, 0, options);
+    if (const double moved = validate_fracture(f, corner_lines, 0, options); moved > 0)
+      cfg.fractures.warnings.push_back(projected_warning(f, moved));
     cfg.fractures.fractures.push_back(std::move(f));
   }
 }
@@ -569,7 +582,8 @@ void read_list_form(DfnConfig& cfg, JsonReader& r, const json& root,
     const std::vector<int> corner_lines = read_corners(r, fj, fp, "points", f);
     for (const auto& [key, value] : fj.items())
       if (key != "id" && key != "points") r.ignore(fp + "/" + key, "fractures[]." + key);
-    validate_fracture(f, corner_lines, 0, options);
+    if (const double moved = validate_fracture(f, corner_lines, 0, options); moved > 0)
+      cfg.fractures.warnings.push_back(projected_warning(f, moved));
     cfg.fractures.fractures.push_back(std::move(f));
   }
 }
@@ -611,6 +625,19 @@ void read_thesis_form(DfnConfig& cfg, JsonReader& r, const json& root, const Dfn
     if (!known.count(k)) r.ignore("/" + k, k);
 }
 
+// Unknown keys (a typo such as "TolDistance" is one): a warning in the list, one for all,
+// or with `strict` an error at the first.
+void report_ignored_keys(DfnConfig& cfg, const std::vector<std::pair<int, std::string>>& ignored, bool strict) {
+  if (ignored.empty()) return;
+  if (strict)
+    throw ParseError(cfg.path, ignored.front().first,
+                     "unknown key " + quote_text(ignored.front().second, 80) + " (unknown keys are errors in strict mode)");
+  std::string text = cfg.path + ": unknown key" + (ignored.size() > 1 ? "s" : "") + " ignored:";
+  for (std::size_t k = 0; k < ignored.size(); ++k)
+    text += (k ? ", " : " ") + quote_text(ignored[k].second, 80) + " (line " + std::to_string(ignored[k].first) + ")";
+  cfg.fractures.warnings.push_back(text);
+}
+
 DfnConfig parse_config(std::string_view text, const std::string& path,
                        const DfnConfigOptions& options, bool need_fractures) {
   const json root = parse_json_text(text, path);
@@ -636,7 +663,9 @@ DfnConfig parse_config(std::string_view text, const std::string& path,
     read_thesis_form(cfg, r, root, options);
   }
   cfg.ignored_keys = r.ignored_keys();
+  report_ignored_keys(cfg, r.ignored_with_lines(), options.fractures.strict_keys);
   if (options.fractures.renumber_duplicate_indices) renumber_duplicates(cfg.fractures);
+  warn_about_fractures(cfg.fractures);
   return cfg;
 }
 }  // namespace

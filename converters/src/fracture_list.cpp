@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <memory>
 #include <set>
 #include <utility>
@@ -152,9 +153,10 @@ void remove_split_points(std::vector<Point3>& corners, std::vector<std::size_t>&
 
 }  // namespace
 
-void validate_fracture(FractureSpec& f, const std::vector<int>& corner_lines,
-                       double split_tolerance, const FractureReadOptions& options,
-                       const std::vector<std::string>* corner_names) {
+double validate_fracture(FractureSpec& f, const std::vector<int>& corner_lines,
+                         double split_tolerance, const FractureReadOptions& options,
+                         const std::vector<std::string>* corner_names) {
+  double moved = 0;
   const std::vector<Point3> input = f.corners;
   std::vector<std::size_t> origin(input.size());
   for (std::size_t k = 0; k < origin.size(); ++k) origin[k] = k;
@@ -167,9 +169,20 @@ void validate_fracture(FractureSpec& f, const std::vector<int>& corner_lines,
     follow_subsequence(before, origin, corners);
   }
   try {
-    // Kept with the fracture: the mesher uses this polygon, validated with the user's tolerance.
-    f.polygon = std::make_shared<const dfn::kernel::FracturePolygon>(
-        corners, dfn::kernel::PolygonOptions{options.planarity_tolerance});
+    try {
+      // Kept with the fracture: the mesher uses this polygon, validated with the user's tolerance.
+      f.polygon = std::make_shared<const dfn::kernel::FracturePolygon>(
+          corners, dfn::kernel::PolygonOptions{options.planarity_tolerance});
+    } catch (const dfn::kernel::PolygonError& e) {
+      // A nearly planar polygon, when asked: onto its plane, then the same validation.
+      std::optional<std::vector<Point3>> projected;
+      if (e.defect() == dfn::kernel::PolygonDefect::NotPlanar && options.project_to_plane > 0)
+        projected = project_onto_best_fit_plane(corners, options.project_to_plane, moved);
+      if (!projected) throw;
+      f.polygon = std::make_shared<const dfn::kernel::FracturePolygon>(
+          *projected, dfn::kernel::PolygonOptions{options.planarity_tolerance});
+      corners = std::move(*projected);
+    }
   } catch (const dfn::kernel::PolygonError& e) {
     std::string what = e.what();
     const std::string prefix = "fracture polygon: ";
@@ -188,6 +201,7 @@ void validate_fracture(FractureSpec& f, const std::vector<int>& corner_lines,
     throw ParseError(f.file, line, "fracture " + std::to_string(f.index) + ": " + what);
   }
   f.corners = std::move(corners);
+  return moved;
 }
 
 void IndexRegistry::add(const FractureSpec& f) {
@@ -262,7 +276,8 @@ FractureList parse_fractures(std::string_view text, FractureFormat format, const
       list = parse_fractures_geo(text, file, options);
       break;
   }
-  if (options.renumber_duplicate_indices) renumber_duplicates(list);
+  if (options.renumber_duplicate_indices && format != FractureFormat::Json) renumber_duplicates(list);
+  if (format != FractureFormat::Json) warn_about_fractures(list);  // the JSON reader does both
   return list;
 }
 

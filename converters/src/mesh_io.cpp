@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "dfnkit/io/atomic_file.h"
 #include "dfnkit/io/exodus.h"
 #include "dfnkit/io/msh.h"
 #include "dfnkit/io/parse_error.h"
@@ -94,7 +95,14 @@ void write_mesh(const Mesh& mesh, const std::string& path, const MeshWriteOption
       write_vtu(mesh, path, o);
       return;
     }
-    case MeshFormat::Exodus: write_exodus(mesh, path); return;
+    case MeshFormat::Exodus: {
+      // netCDF writes a seekable file: staged, then renamed onto the target (through a link)
+      // or copied to "-" or a device.
+      StagedOutput staged(path, true);
+      write_exodus(mesh, staged.write_path());
+      staged.commit();
+      return;
+    }
   }
 }
 

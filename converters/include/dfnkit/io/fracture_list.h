@@ -60,11 +60,23 @@ struct FractureReadOptions {
   /// and FractureList::warnings says so. (The thesis' fl_case4.json repeats index 1 where
   /// the sequence lacks 39.)
   bool renumber_duplicate_indices = false;
+  /// When > 0, a fracture refused as not planar whose corners all lie within this fraction
+  /// of its diameter from their best-fit plane (Newell normal through the centroid) is
+  /// projected onto that plane, in doubles, and validated again with planarity_tolerance;
+  /// FractureList::warnings names it and the largest move.
+  double project_to_plane = 0;
+  /// JSON: an unknown key is an error (ParseError at its line) instead of a warning.
+  bool strict_keys = false;
 };
 
 /// The format of a path by its extension (.json, .csv, .geo; case-insensitive), or nullopt.
 std::optional<FractureFormat> fracture_format_from_path(const std::string& path);
 
+/// Every reader's list gets warnings for fractures projected onto their plane
+/// (FractureReadOptions::project_to_plane) and for duplicates: a fracture whose corners are
+/// those of an earlier one, in any order (it would mesh as a second group on the same
+/// surface). JSON readers also warn about unknown keys (or refuse them, strict_keys).
+///
 /// Reads a fracture list, choosing the reader by extension. A .json file may be a thesis
 /// configuration (its "Fractures"; "Mesh" is not looked for) or the list form
 /// {"domain": {"min", "max"}, "fractures": [{"id", "points"}]}.
