@@ -62,13 +62,13 @@ target_compile_definitions(test_dfnconvert PRIVATE DFNCONVERT="$<TARGET_FILE:dfn
 add_dependencies(test_dfnconvert dfnconvert)
 catch_discover_tests(test_dfnconvert TEST_PREFIX "dfnconvert: ")
 # More command-line tests, one file per concern (support/run_dfnconvert.h runs the tool).
-foreach(_cli outputs inputs)
+foreach(_cli outputs inputs discovery)
   add_executable(test_dfnconvert_${_cli} test_dfnconvert_${_cli}.cpp $<TARGET_OBJECTS:dfnkit_test_main>)
   target_link_libraries(test_dfnconvert_${_cli} PRIVATE Catch2::Catch2)
   target_include_directories(test_dfnconvert_${_cli} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_dfnconvert_${_cli} PRIVATE DFNCONVERT="$<TARGET_FILE:dfnconvert>"
                              DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
-                             DFNKIT_TEST_DATA="${DFNKIT_TEST_DATA}")
+                             DFNKIT_TEST_DATA="${DFNKIT_TEST_DATA}" DFNKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_dfnconvert_${_cli} dfnconvert)
   catch_discover_tests(test_dfnconvert_${_cli} TEST_PREFIX "dfnconvert: ")
 endforeach()

@@ -143,6 +143,12 @@ TEST_CASE("dfnconvert mesh: a fracture rounded to 4 decimals, --planarity-tol an
   INFO(p.out);
   CHECK(p.code == 0);
   CHECK_THAT(p.out, Catch::Contains("warning: fracture 0 (") && Catch::Contains("projected onto its best-fit plane"));
+  // check reads the list with the same options.
+  CHECK(run("check " + q(d / "p.msh") + " --fractures " + q(d / "rounded.csv")).code == 1);
+  const Run c = run("check " + q(d / "p.msh") + " --fractures " + q(d / "rounded.csv") + " --project-to-plane");
+  INFO(c.out);
+  CHECK(c.code == 0);
+  CHECK(run("check " + q(d / "tol.msh") + " --fractures " + q(d / "rounded.csv") + " --planarity-tol 1e-3").code == 0);
   // The projection is within 1e-3 x the diameter, no more: a bent polygon is still refused.
   write_file(d / "bent.csv", "0.1,0.1,0.3,0.9,0.1,0.3,0.9,0.9,0.35,0.1,0.9,0.3\n");
   const Run bent = run("mesh --box 0,0,0,1,1,1 --fractures " + q(d / "bent.csv") + " --project-to-plane -o " + q(d / "b.msh"));

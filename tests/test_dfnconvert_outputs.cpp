@@ -78,6 +78,11 @@ TEST_CASE("dfnconvert writes devices and FIFOs in place") {
     CHECK(r.code == 0);
     CHECK(fs::is_character_file("/dev/null"));
   }
+  // /dev/stdout on a pipe: a link to a link to "pipe:[N]", written in place.
+  const Run p = run_shell(std::string(DFNCONVERT) + " " + mesh_args(d) + " -o /dev/stdout --format msh41 2>/dev/null | cat > " +
+                          q(d / "from_pipe.msh"));
+  CHECK(p.code == 0);
+  CHECK(run("check " + q(d / "from_pipe.msh")).code == 0);
   REQUIRE(::mkfifo((d / "pipe.msh").c_str(), 0600) == 0);
   const Run f = run_shell("cat " + q(d / "pipe.msh") + " > " + q(d / "copy.msh") + " & " + DFNCONVERT + " " +
                           mesh_args(d) + " -o " + q(d / "pipe.msh") + "; wait");

@@ -50,6 +50,12 @@ CLI::App* add_check_command(CLI::App& app, CheckCommandLine& cli) {
       ->check(CLI::IsMember({"dfnkit", "dfnmesh"}));
   check->add_flag("--renumber-duplicates", cli.renumber,
                   "Renumber repeated fracture indices as `mesh --renumber-duplicates` does");
+  check->add_option("--planarity-tol", cli.planarity_tol,
+                    "Largest distance of a fracture corner from its plane, as a fraction of its diameter (as `mesh "
+                    "--planarity-tol`)")
+      ->check(CLI::Range(0.0, 0.1));
+  check->add_flag("--project-to-plane", cli.project_to_plane,
+                  "Project nearly planar fractures onto their best-fit plane, as `mesh --project-to-plane`");
   check->add_flag("--two-scale", cli.two_scale,
                   "Run the two-scale check on the mesh alone (implied by --fractures and --coarse)");
   check->footer(
@@ -68,14 +74,15 @@ namespace {
 // TolAngle, which go to `o` (`tol_source` then names the file); its "Mesh" need not exist.
 dfn::io::FractureList read_check_fractures(const CheckCommandLine& cli, dfn::io::TwoScaleCheckOptions& o,
                                            std::string& tol_source) {
-  if (dfn::io::fracture_format_from_path(cli.fractures) != dfn::io::FractureFormat::Json) {
-    dfn::io::FractureReadOptions fo;
-    fo.renumber_duplicate_indices = cli.renumber;
+  dfn::io::FractureReadOptions fo;
+  fo.renumber_duplicate_indices = cli.renumber;
+  if (cli.planarity_tol >= 0) fo.planarity_tolerance = cli.planarity_tol;
+  if (cli.project_to_plane) fo.project_to_plane = kProjectToPlaneTolerance;
+  if (dfn::io::fracture_format_from_path(cli.fractures) != dfn::io::FractureFormat::Json)
     return dfn::io::read_fractures(cli.fractures, fo);
-  }
   dfn::io::DfnConfigOptions co;
   co.require_mesh_file = false;
-  co.fractures.renumber_duplicate_indices = cli.renumber;
+  co.fractures = fo;
   dfn::io::DfnConfig cfg = dfn::io::read_dfn_config(cli.fractures, co);
   if (cfg.tol_dist) {
     o.tol_dist = *cfg.tol_dist;

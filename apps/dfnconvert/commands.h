@@ -27,6 +27,8 @@ struct CheckCommandLine {
   double tol_dist = -1, tol_angle = -1;  ///< -1: not given
   double min_gamma = -1;                 ///< -1: not given
   bool two_scale = false, renumber = false;
+  double planarity_tol = -1;        ///< --planarity-tol; -1: the reader's default
+  bool project_to_plane = false;    ///< --project-to-plane (as mesh's)
 };
 CLI::App* add_check_command(CLI::App& app, CheckCommandLine& cli);
 int run_check(const CheckCommandLine& cli);

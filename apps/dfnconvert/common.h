@@ -46,6 +46,9 @@ class Progress {
   double last_line_ = 0;  // seconds since the start, when not on a terminal
 };
 
+/// --project-to-plane (mesh, check) moves corners at most this fraction of the fracture's diameter.
+inline constexpr double kProjectToPlaneTolerance = 1e-3;
+
 /// Is stderr a terminal (progress lines are drawn only then)?
 bool stderr_is_terminal();
 

@@ -124,8 +124,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// --project-to-plane moves corners at most this fraction of the fracture's diameter.
-constexpr double kProjectToPlaneTolerance = 1e-3;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // The coarse mesh to refine, what to call it in the summary, and the preparation's warnings.

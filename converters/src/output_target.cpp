@@ -11,6 +11,13 @@ namespace fs = std::filesystem;
 
 OutputTarget resolve_output(const std::string& path) {
   if (path == "-") return {"-", OutputKind::Stdout};
+  // What the path finally names, through every link: a device, FIFO or socket is written
+  // where it is, by its own name (/dev/stdout -> /proc/self/fd/1 -> "pipe:[...]" cannot be
+  // followed by reading the links, only by opening them).
+  std::error_code ec0;
+  const fs::file_status final_status = fs::status(path, ec0);
+  if (!ec0 && fs::exists(final_status) && !fs::is_regular_file(final_status) && !fs::is_directory(final_status))
+    return {path, OutputKind::Special};
   fs::path p = path;
   constexpr int kMaxLinks = 40;  // Linux's own bound (ELOOP)
   for (int links = 0;; ++links) {
