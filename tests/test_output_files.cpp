@@ -87,6 +87,7 @@ TEST_CASE("StagedOutput: a missing directory fails at construction, nothing appe
   CHECK_THROWS_WITH(StagedOutput((d / "missing/out.json").string()), Catch::Contains("cannot write into its directory"));
   {
     StagedOutput a((d / "a.txt").string()), b((d / "b.txt").string());
+    CHECK(entries(d) == 0);  // nothing on disk while the run works (a SIGKILL leaves nothing)
     std::ofstream(a.write_path()) << "A";
     std::ofstream(b.write_path()) << "B";
     CHECK_FALSE(fs::exists(d / "a.txt"));
@@ -101,6 +102,9 @@ TEST_CASE("StagedOutput: a missing directory fails at construction, nothing appe
   }  // not committed
   CHECK_FALSE(fs::exists(d / "c.txt"));
   CHECK(entries(d) == 2);
+  StagedOutput never((d / "never.txt").string());
+  CHECK_THROWS_WITH(never.commit(), Catch::Contains("nothing was written"));
+  CHECK_FALSE(fs::exists(d / "never.txt"));
   // A writer that needs a file, for a device: staged in TMPDIR and copied there.
   StagedOutput dev("/dev/null", true);
   CHECK(dev.write_path() != "/dev/null");

@@ -22,6 +22,13 @@ std::string temporary_name(const std::string& target) {
   return target + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(rd() % 1000000);
 }
 
+// The folder of a file path ("." for a bare name).
+std::string folder_of(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  return slash == 0 ? "/" : path.substr(0, slash);
+}
+
 std::string temporary_directory() {
   const char* d = std::getenv("TMPDIR");
   return d && *d ? d : "/tmp";
@@ -88,24 +95,38 @@ void AtomicOutputFile::commit() {
   committed_ = true;
 }
 
-StagedOutput::StagedOutput(const std::string& path, bool needs_file) : path_(path), target_(resolve_output(path)) {
+StagedOutput::StagedOutput(const std::string& path, bool needs_file)
+    : path_(path), target_(resolve_output(path)), needs_file_(needs_file) {
   if (target_.kind != OutputKind::File && !needs_file) {
     write_path_ = target_.path;
     return;
   }
+  // The folder the temporary will be made in must exist and be writable: checked now, so
+  // that a run fails before its work; the temporary itself is made by write_path(), so that a
+  // run killed while working (SIGKILL, out of memory) leaves nothing behind.
   const bool beside = target_.kind == OutputKind::File;
-  write_path_ = temporary_name(beside ? target_.path : temporary_directory() + "/dfnkit-output");
-  registration_ = register_temporary(write_path_);
-  const int fd = ::open(write_path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  const std::string dir = beside ? folder_of(target_.path) : temporary_directory();
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw FileError(output_name(path) + ": cannot write " +
+                    (beside ? std::string("into its directory") : "a temporary file in " + dir) + ": " +
+                    std::strerror(errno));
+}
+
+const std::string& StagedOutput::write_path() {
+  if (!write_path_.empty()) return write_path_;
+  const bool beside = target_.kind == OutputKind::File;
+  const std::string tmp = temporary_name(beside ? target_.path : temporary_directory() + "/dfnkit-output");
+  registration_ = register_temporary(tmp);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (fd < 0) {
     const int err = errno;
     unregister_temporary(registration_);
-    throw FileError(output_name(path) + ": cannot write " + (beside ? "into its directory" : "a temporary file in " +
-                                                                                             temporary_directory()) +
-                    ": " + std::strerror(err));
+    throw FileError(output_name(path_) + ": cannot create " + tmp + ": " + std::strerror(err));
   }
   ::close(fd);
+  write_path_ = tmp;
   staged_ = true;
+  return write_path_;
 }
 
 StagedOutput::~StagedOutput() {
@@ -117,6 +138,8 @@ StagedOutput::~StagedOutput() {
 void StagedOutput::commit() {
   if (!staged_) {
     if (target_.kind == OutputKind::Stdout) flush_standard_output();
+    if (target_.kind == OutputKind::File || needs_file_)
+      throw FileError(output_name(path_) + ": nothing was written to it");  // a caller's bug, said plainly
     return;
   }
   if (target_.kind == OutputKind::File) {

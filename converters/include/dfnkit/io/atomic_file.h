@@ -41,9 +41,10 @@ class AtomicOutputFile {
 };
 
 /// One of several outputs that must appear together or not at all (a mesh and its --stats):
-/// construct every one first (an empty temporary is created beside each target, so a missing
-/// or read-only directory fails before any work), write each to write_path(), then commit()
-/// each. Destroyed without commit(), the temporary is removed and the target untouched.
+/// construct every one first (the folder each temporary will be made in is checked, so a
+/// missing or read-only directory fails before any work), write each to write_path() (which
+/// creates the temporary, empty, beside the target), then commit() each. Destroyed without
+/// commit(), the temporary is removed and the target untouched.
 class StagedOutput {
  public:
   /// `needs_file`: the writer needs a real, seekable file (netCDF); for "-" and special
@@ -53,8 +54,9 @@ class StagedOutput {
   StagedOutput(const StagedOutput&) = delete;
   StagedOutput& operator=(const StagedOutput&) = delete;
 
-  /// Where the writer writes: the temporary, or the target itself ("-", a device, a FIFO).
-  const std::string& write_path() const { return write_path_; }
+  /// Where the writer writes: the temporary (created by the first call; FileError when it
+  /// cannot be), or the target itself ("-", a device, a FIFO).
+  const std::string& write_path();
   const OutputTarget& target() const { return target_; }
   /// Renames the temporary onto the target (or copies it there). Throws FileError.
   void commit();
@@ -62,6 +64,7 @@ class StagedOutput {
  private:
   std::string path_, write_path_;
   OutputTarget target_;
+  bool needs_file_ = false;
   bool staged_ = false;  // write_path_ is our temporary
   int registration_ = -1;
 };
