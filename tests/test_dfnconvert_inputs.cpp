@@ -59,6 +59,14 @@ TEST_CASE("dfnconvert mesh estimates its memory and refuses a run that would not
   CHECK(refined.code == 1);
   CHECK_THAT(refined.out, Catch::Contains("2097152 coarse hexahedron cells"));
   CHECK(run(args + " --cells 2,2,2 --max-memory lots").code == 2);
+  // A coarse mesh from a file is estimated once read (the original tool's fl_case4 grid).
+  const std::string coarse = kData + "/dfnmesh/examples/flemisch_benchmark/fl_case4_coarse.msh";
+  const Run file = run("mesh --coarse " + coarse + " --fractures " + q(d / "f.csv") + " --allow-partial-fractures "
+                       "--max-memory 100K -o " + q(d / "c.msh"));
+  INFO(file.out);
+  CHECK(file.code == 1);
+  CHECK_THAT(file.out, Catch::Contains("coarse cells needs about") && Catch::Contains("100.0 KB"));
+  CHECK_FALSE(fs::exists(d / "c.msh"));
   CHECK_FALSE(fs::exists(d / "m.msh.never"));
 }
 
