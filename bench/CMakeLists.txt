@@ -26,3 +26,8 @@ target_compile_options(random_networks PRIVATE -Wall -Wextra)
 add_executable(random_survey random_survey.cpp)
 target_link_libraries(random_survey PRIVATE dfnkit::mesher dfnkit::converters)
 target_compile_options(random_survey PRIVATE -Wall -Wextra)
+
+# Timing of the stochastic network generator (docs/benchmarks.md, "Network generator").
+add_executable(generate_bench generate_bench.cpp)
+target_link_libraries(generate_bench PRIVATE dfnkit::generator benchmark::benchmark)
+target_compile_options(generate_bench PRIVATE -Wall -Wextra)

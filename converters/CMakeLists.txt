@@ -14,6 +14,7 @@ add_library(dfnkit_converters STATIC
   src/fracture_geo.cpp
   src/fracture_json.cpp
   src/fracture_list.cpp
+  src/fracture_write.cpp
   src/geo_expression.cpp
   src/mapped_file.cpp
   src/mesh_io.cpp

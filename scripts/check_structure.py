@@ -3,7 +3,8 @@
 
 - no source file over 1,200 lines and no function over 200 lines, outside tests/, fuzz/, bench/;
 - the kernel includes nothing of dfnkit above it; the mesh model only the kernel; the
-  converters (I/O) and the mesher never include each other; nothing includes apps/;
+  converters (I/O) and the mesher never include each other; the generator sees only the
+  model and the kernel; nothing includes apps/;
 - no tracked file refers to the team folder beside the checkout (a user's clone has none).
 
 Function extents come from Universal Ctags (Debian: universal-ctags). Prints one line per
@@ -27,6 +28,7 @@ ALLOWED = {
     "kernel/": {"kernel"},
     "mesh/": {"kernel", "mesh"},
     "converters/": {"kernel", "mesh", "io"},
+    "generator/": {"kernel", "mesh", "generator"},
     "mesher/": {"kernel", "mesh", "mesher", "tetgen"},
 }
 

@@ -47,6 +47,13 @@ foreach(module mesh msh vtu exodus fracture_list box polygon_area)
                              DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
 endforeach()
 
+# The stochastic network generator (its own layer over the model), and the fracture-list writers.
+foreach(module generator generator_rejection)
+  dfnkit_add_test(${module} dfnkit::generator)
+endforeach()
+dfnkit_add_test(fracture_write dfnkit::converters dfnkit::generator)
+target_compile_definitions(test_fracture_write PRIVATE DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
+
 # The installed package works for another project: find_package(dfnkit) + dfnkit::kernel.
 add_test(NAME "package: find_package(dfnkit) from an installed tree"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
@@ -109,3 +116,12 @@ if(TARGET dfnkit::mesher)
   add_test(NAME "${_goal}" COMMAND test_survey_property "[goal]")
   set_tests_properties("${_goal}" PROPERTIES DISABLED TRUE LABELS goal ENVIRONMENT "RC_PARAMS=max_success=200 seed=1")
 endif()
+
+# dfnconvert generate, run as a subprocess (its own program, beside test_dfnconvert).
+add_executable(test_dfnconvert_generate test_dfnconvert_generate.cpp $<TARGET_OBJECTS:dfnkit_test_main>)
+target_link_libraries(test_dfnconvert_generate PRIVATE Catch2::Catch2)
+target_compile_definitions(test_dfnconvert_generate PRIVATE DFNCONVERT="$<TARGET_FILE:dfnconvert>"
+                           DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
+                           DFNKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_dfnconvert_generate dfnconvert)
+catch_discover_tests(test_dfnconvert_generate TEST_PREFIX "dfnconvert: ")

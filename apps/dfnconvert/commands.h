@@ -4,7 +4,9 @@
 // returns the exit code (common.h). Errors are thrown; main maps them to exit codes.
 
 #include <optional>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -43,6 +45,18 @@ struct MeshCommandLine {
 };
 CLI::App* add_mesh_command(CLI::App& app, MeshCommandLine& cli);
 int run_mesh(const MeshCommandLine& cli);
+
+// --- generate (generate_command.cpp) -----------------------------------------------------
+struct GenerateCommandLine {
+  std::string params, domain, limit, out, cells, cell_type = "hex", report;
+  std::vector<std::string> families;
+  std::optional<std::uint64_t> seed;
+  double min_distance = -1, tol_dist = -1, tol_angle = -1;  ///< -1: not given
+  int max_attempts = 0;                                     ///< 0: not given
+  bool quiet = false;
+};
+CLI::App* add_generate_command(CLI::App& app, GenerateCommandLine& cli);
+int run_generate(const GenerateCommandLine& cli);
 
 /// The mesher's parameters: the defaults, then the configuration file's values (TolDist,
 /// TolAngle), then the command line's. No progress callback.

@@ -1,8 +1,8 @@
 // dfnconvert: two-scale DFN meshing, mesh format conversion and mesh checks. Exit codes:
 // 0 success, 1 bad input (unreadable file, invalid content, a check that found problems,
 // a fracture that cannot be inserted), 2 usage error, 3 internal error (a bug: please
-// report it). The subcommands are in convert_command.cpp, check_command.cpp and
-// mesh_command.cpp (commands.h).
+// report). The subcommands are in convert_command.cpp, check_command.cpp, mesh_command.cpp
+// and generate_command.cpp (commands.h).
 
 #include <unistd.h>
 
@@ -79,6 +79,8 @@ int main(int argc, char** argv) {
   CLI::App* convert = add_convert_command(app, convert_cli);
   CLI::App* check = add_check_command(app, check_cli);
   CLI::App* mesh = add_mesh_command(app, mesh_cli);
+  GenerateCommandLine generate_cli;
+  CLI::App* generate = add_generate_command(app, generate_cli);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -95,6 +97,7 @@ int main(int argc, char** argv) {
     if (convert->parsed()) return run_convert(convert_cli);
     if (mesh->parsed()) return run_mesh(mesh_cli);
     if (check->parsed()) return run_check(check_cli);
+    if (generate->parsed()) return run_generate(generate_cli);
     return kUsage;
   });
 }

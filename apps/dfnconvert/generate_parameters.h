@@ -1,0 +1,27 @@
+#pragma once
+// The generator's parameter file (JSON, dfnWorks-like keys; docs/dfnconvert.md, "generate")
+// and the --family spec strings, read into dfn::generator::GeneratorParameters.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "dfnkit/generator/parameters.h"
+
+namespace dfnconvert {
+
+/// Reads a parameter file: {"domain", "seed", "min_distance", "max_attempts", "max_fractures",
+/// "limit", "families": [...]}. Throws kernel::InputError naming the file and the key.
+dfn::generator::GeneratorParameters read_generator_file(const std::string& path);
+
+/// A family from its JSON object (the keys of a "families" entry); `where` names it.
+dfn::generator::FamilySpec family_from_json(const nlohmann::json& object, const std::string& where);
+
+/// "key=value,key=value" (the keys of a "families" entry) as a JSON object: numbers become
+/// numbers, other values strings.
+nlohmann::json family_spec_object(const std::string& spec);
+
+/// A box from [x0, y0, z0, x1, y1, z1] or {"min": [...], "max": [...]}.
+dfn::Box box_from_json(const nlohmann::json& value, const std::string& where);
+
+}  // namespace dfnconvert

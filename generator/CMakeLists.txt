@@ -1,0 +1,26 @@
+# dfnkit::generator — stochastic fracture networks (families with orientation, size, shape,
+# intensity and domain; FRAM-like rejection) as the model's fracture list. It sees the mesh
+# model and the kernel only: no file format, no mesher.
+# Licence: LGPL-3.0-or-later (links only the model and the kernel).
+add_library(dfnkit_generator STATIC
+  src/box_grid.cpp
+  src/distributions.cpp
+  src/generate_network.cpp
+  src/parameters.cpp
+  src/random.cpp
+  src/rejection.cpp
+)
+add_library(dfnkit::generator ALIAS dfnkit_generator)
+set_target_properties(dfnkit_generator PROPERTIES EXPORT_NAME generator OUTPUT_NAME dfnkit_generator
+                                                 POSITION_INDEPENDENT_CODE ON)
+target_include_directories(dfnkit_generator PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(dfnkit_generator PUBLIC dfnkit::mesh)
+# The same seed must give the same bits on every compiler and machine: no fused multiply-adds.
+target_compile_options(dfnkit_generator PRIVATE -Wall -Wextra -ffp-contract=off)
+
+install(TARGETS dfnkit_generator EXPORT dfnkitTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,48 @@
+#pragma once
+/// \file rejection.h
+/// The FRAM-like rule (after Hyman et al. 2014, "Fracture size and transmissivity
+/// correlations", and dfnWorks' FRAM) that decides whether a candidate fracture may join a
+/// network at minimum feature size h. Whether two polygons meet is decided exactly by the
+/// kernel (find_polygon_contact); the distances compared with h are user-tolerance measures
+/// in doubles, as TolDist is.
+
+#include <cstdint>
+
+#include "dfnkit/kernel/fracture_polygon.h"
+
+namespace dfn::generator {
+
+/// Why a candidate is refused next to an accepted fracture (None: it may stay).
+enum class RejectionReason : std::uint8_t {
+  None,
+  TooClose,            ///< exactly disjoint, but closer than h (kernel ContactKind::WithinTolerance)
+  Touching,            ///< they share a single point, or overlap in a common plane
+  ShortIntersection,   ///< they cross along a segment shorter than h
+  VertexClose,         ///< they cross, and a corner of one lies within h of the other
+  EndNearEdge,         ///< they cross, and an end of the intersection lies inside a polygon within h of its boundary
+  InvalidPolygon,      ///< the candidate's corners did not pass the kernel's polygon validation
+};
+inline constexpr int kRejectionReasons = 7;
+
+const char* to_string(RejectionReason reason);
+
+/// The rule, for a candidate and one accepted fracture:
+/// - Apart at h (kernel contact query): None;
+/// - WithinTolerance: TooClose;
+/// - Intersecting in a point or a coplanar overlap: Touching; in a segment shorter than h:
+///   ShortIntersection; a corner of either polygon within h of the other polygon (and not
+///   on it, or on it: a corner on the other fracture is within 0): VertexClose; an end of the
+///   intersection segment that is interior to a polygon but within h of its boundary, or
+///   on the boundaries of both: EndNearEdge;
+/// - else None.
+/// The rule is symmetric in its two polygons. h must be > 0.
+RejectionReason judge_pair(const kernel::FracturePolygon& candidate, const kernel::FracturePolygon& accepted,
+                           double h);
+
+/// Distance from p to the polygon (the lifted corners' polygon, measured in doubles).
+double distance_to_polygon(const kernel::Point3& p, const kernel::FracturePolygon& polygon);
+
+/// Distance from p, assumed in the polygon's plane, to the polygon's boundary (doubles).
+double distance_to_boundary(const kernel::Point3& p, const kernel::FracturePolygon& polygon);
+
+}  // namespace dfn::generator
