@@ -3,6 +3,7 @@
 // determinism. Every statistical test uses a fixed seed and a threshold at a stated
 // significance level, and is shown to reject a slightly different law, so it can fail.
 #include <catch2/catch.hpp>
+#include <rapidcheck/catch.h>
 
 #include <algorithm>
 #include <cmath>
@@ -385,4 +386,47 @@ TEST_CASE("a family that cannot reach its intensity stops after the stated attem
   CHECK_FALSE(net.report.families[0].reached);
   CHECK(net.report.families[0].accepted < 1000);
   CHECK(net.report.families[0].candidates <= std::int64_t(net.report.families[0].accepted + 1) * 50);
+}
+
+TEST_CASE("property: any valid family gives valid polygons of its shape, centred in its domain, with their count") {
+  rc::prop("random families", [] {
+    FamilySpec f;
+    f.count = *rc::gen::inRange(0, 40);
+    f.orientation.law = *rc::gen::element(OrientationLaw::Fisher, OrientationLaw::Uniform);
+    f.orientation.kappa = std::ldexp(1.0, *rc::gen::inRange(-4, 12));
+    f.orientation.trend = *rc::gen::inRange(-360, 720);
+    f.orientation.plunge = *rc::gen::inRange(-90, 91);
+    f.size.law = *rc::gen::element(SizeLaw::PowerLaw, SizeLaw::LogNormal, SizeLaw::Constant);
+    f.size.r_min = std::ldexp(1.0, *rc::gen::inRange(-12, 3));
+    f.size.r_max = f.size.r_min * (1 + *rc::gen::inRange(0, 1000));
+    f.size.alpha = 0.25 * *rc::gen::inRange(1, 20);
+    f.size.log_mean = std::log(f.size.r_min) + 0.1 * *rc::gen::inRange(-10, 30);
+    f.size.log_sd = 0.05 * *rc::gen::inRange(1, 40);
+    if (f.size.law == SizeLaw::LogNormal && f.size.r_max == f.size.r_min) f.size.r_max *= 2;
+    f.shape.kind = *rc::gen::element(ShapeKind::Rectangle, ShapeKind::Ellipse);
+    f.shape.vertices = *rc::gen::inRange(3, 65);
+    f.shape.aspect_ratio = std::ldexp(1.0, *rc::gen::inRange(-4, 3));
+    const double offset = *rc::gen::element(0.0, 1e3, -1e5);
+    const Box domain{{offset, offset, offset}, {offset + 1, offset + 2, offset + 0.5}};
+    GeneratorParameters p = network_of(f, *rc::gen::arbitrary<std::uint64_t>(), domain);
+    const GeneratedNetwork net = generate_network(p);
+    const std::size_t corners = f.shape.kind == ShapeKind::Rectangle ? 4 : std::size_t(f.shape.vertices);
+    RC_ASSERT(net.fractures.fractures.size() + std::size_t(net.report.families[0].rejected_total()) ==
+              std::size_t(net.report.candidates));
+    // Without rejection every candidate is accepted: none fails the polygon validation.
+    RC_ASSERT(net.report.families[0].accepted == *f.count);
+    RC_ASSERT(net.report.rejected == 0);
+    for (const FractureSpec& s : net.fractures.fractures) {
+      RC_ASSERT(s.corners.size() == corners);
+      // The readers' validation accepts them as they are.
+      const kernel::FracturePolygon again(s.corners);
+      RC_ASSERT(again.max_corner_offset_inexact() <= 1e-12 * again.diameter_inexact() + 1e-12 * std::abs(offset));
+      const Point3 c = centroid(s.corners);
+      const double slack = 1e-9 * (1 + std::abs(offset));
+      for (int a = 0; a < 3; ++a) {
+        RC_ASSERT(c[a] >= domain.min[a] - slack);
+        RC_ASSERT(c[a] <= domain.max[a] + slack);
+      }
+    }
+  });
 }

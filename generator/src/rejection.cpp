@@ -59,7 +59,7 @@ bool vertex_close(const kernel::FracturePolygon& p, const kernel::FracturePolygo
 
 // True when every corner of p lies farther than h from q's plane, all on one side, with a
 // margin above the rounding of the offsets (about 1e-16 of the coordinates): then p is
-// farther than h from all of q, and the kernel's contact query could only answer Apart.
+// farther than h from all of q (and exactly disjoint from it).
 bool beyond_plane(const kernel::FracturePolygon& p, const kernel::FracturePolygon& q, double h) {
   const Point3& n = q.normal_inexact();
   const Point3& o = q.corner(0);
@@ -74,6 +74,40 @@ bool beyond_plane(const kernel::FracturePolygon& p, const kernel::FracturePolygo
     else return false;
   }
   return above == 0 || below == 0;
+}
+
+// Distance between segments ab and cd (Ericson, Real-Time Collision Detection, 5.1.9): the
+// distance between two points of the segments, so never below the true distance by more
+// than rounding.
+double segment_distance(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+  const Point3 u = kernel::sub_inexact(b, a), v = kernel::sub_inexact(d, c), w = kernel::sub_inexact(a, c);
+  const double uu = kernel::dot_inexact(u, u), vv = kernel::dot_inexact(v, v), uv = kernel::dot_inexact(u, v);
+  const double uw = kernel::dot_inexact(u, w), vw = kernel::dot_inexact(v, w);
+  const double denominator = uu * vv - uv * uv;
+  // Closest point parameters s on ab, t on cd; parallel segments take s = 0.
+  double s = denominator > 0 ? std::clamp((uv * vw - vv * uw) / denominator, 0.0, 1.0) : 0.0;
+  double t = (uv * s + vw) / vv;
+  if (t < 0) {
+    t = 0;
+    s = std::clamp(-uw / uu, 0.0, 1.0);
+  } else if (t > 1) {
+    t = 1;
+    s = std::clamp((uv - uw) / uu, 0.0, 1.0);
+  }
+  const Point3 p{a.x + s * u.x, a.y + s * u.y, a.z + s * u.z}, q{c.x + t * v.x, c.y + t * v.y, c.z + t * v.z};
+  return kernel::distance_inexact(p, q);
+}
+
+// Distance between two exactly disjoint convex polygons: the closest pair is then a corner
+// against the other polygon or a point of each of two edges.
+double disjoint_distance(const kernel::FracturePolygon& p, const kernel::FracturePolygon& q) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Point3& c : p.corners()) best = std::min(best, distance_to_polygon(c, q));
+  for (const Point3& c : q.corners()) best = std::min(best, distance_to_polygon(c, p));
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = 0; j < q.size(); ++j)
+      best = std::min(best, segment_distance(p.corner(i), p.corner(p.next(i)), q.corner(j), q.corner(q.next(j))));
+  return best;
 }
 
 }  // namespace
@@ -106,19 +140,11 @@ double distance_to_polygon(const Point3& p, const kernel::FracturePolygon& polyg
 
 RejectionReason judge_pair(const kernel::FracturePolygon& p, const kernel::FracturePolygon& q, double h) {
   DFN_ASSERT(h > 0, "judge_pair needs a positive distance");
-  // Most pairs that pass the box prefilter are far apart across a plane: decided without the
-  // exact query (which would say Apart).
+  // Most pairs that pass the box prefilter are far apart across a plane: decided without
+  // exact arithmetic.
   if (beyond_plane(p, q, h) || beyond_plane(q, p, h)) return RejectionReason::None;
-  const kernel::PolygonContact contact = kernel::find_polygon_contact(p, q, h);
-  switch (contact.kind) {
-    case kernel::ContactKind::Apart:
-      return RejectionReason::None;
-    case kernel::ContactKind::WithinTolerance:
-      return RejectionReason::TooClose;
-    case kernel::ContactKind::Intersecting:
-      break;
-  }
-  const kernel::PolygonIntersection& x = contact.intersection;
+  const kernel::PolygonIntersection x = kernel::intersect_polygons(p, q);
+  if (x.is_empty()) return disjoint_distance(p, q) < h ? RejectionReason::TooClose : RejectionReason::None;
   if (x.kind != kernel::IntersectionKind::Segment) return RejectionReason::Touching;
   if (kernel::distance_inexact(x.ends[0].rounded, x.ends[1].rounded) < h) return RejectionReason::ShortIntersection;
   if (vertex_close(p, q, h)) return RejectionReason::VertexClose;

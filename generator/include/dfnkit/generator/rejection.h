@@ -2,9 +2,10 @@
 /// \file rejection.h
 /// The FRAM-like rule (after Hyman et al. 2014, "Fracture size and transmissivity
 /// correlations", and dfnWorks' FRAM) that decides whether a candidate fracture may join a
-/// network at minimum feature size h. Whether two polygons meet is decided exactly by the
-/// kernel (find_polygon_contact); the distances compared with h are user-tolerance measures
-/// in doubles, as TolDist is.
+/// network at minimum feature size h. Whether two polygons meet, and where, is decided exactly
+/// by the kernel (intersect_polygons); the distances compared with h are user-tolerance
+/// measures in doubles, as TolDist is in the kernel's find_polygon_contact (whose
+/// WithinTolerance is a distance of at most tol; its contact segment is not needed here).
 
 #include <cstdint>
 
@@ -27,8 +28,10 @@ inline constexpr int kRejectionReasons = 7;
 const char* to_string(RejectionReason reason);
 
 /// The rule, for a candidate and one accepted fracture:
-/// - Apart at h (kernel contact query): None;
-/// - WithinTolerance: TooClose;
+/// - every corner of one farther than h from the other's plane, on one side: None (no exact
+///   arithmetic);
+/// - exactly disjoint: TooClose when their distance (corner against polygon, edge against
+///   edge) is below h, else None;
 /// - Intersecting in a point or a coplanar overlap: Touching; in a segment shorter than h:
 ///   ShortIntersection; a corner of either polygon within h of the other polygon (and not
 ///   on it, or on it: a corner on the other fracture is within 0): VertexClose; an end of the
