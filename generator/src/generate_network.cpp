@@ -109,6 +109,18 @@ RejectionReason judge_candidate(Network& net, const FracturePolygon& candidate, 
   return reason;
 }
 
+// The cheap pass before the candidate's polygon is built: a neighbour on the other side of a
+// plane and closer than h rejects it (most rejections, when h is large).
+bool too_close_cheaply(Network& net, const std::vector<Point3>& corners, const Box& box) {
+  bool close = false;
+  net.grid.query(box, [&](std::uint32_t id) {
+    if (!detail::boxes_meet(box, net.boxes[id])) return true;
+    close = too_close_across_a_plane(corners, *net.out.fractures.fractures[id].polygon, net.h);
+    return !close;
+  });
+  return close;
+}
+
 void accept(Network& net, const GeneratorParameters& p, int family, std::shared_ptr<const FracturePolygon> polygon,
             const Box& box) {
   FractureSpec f;
@@ -148,6 +160,11 @@ FamilyReport generate_family(Network& net, const GeneratorParameters& p, int fam
     std::vector<Point3> corners = fracture_corners(spec.shape, r, pole, beta, centre);
     ++report.candidates;
     ++consecutive;
+    const Box box = grown_bounds(corners, net.h);
+    if (net.h > 0 && too_close_cheaply(net, corners, box)) {
+      ++report.rejected[std::size_t(RejectionReason::TooClose)];
+      continue;
+    }
     std::shared_ptr<const FracturePolygon> polygon;
     try {
       polygon = std::make_shared<const FracturePolygon>(corners);
@@ -155,7 +172,6 @@ FamilyReport generate_family(Network& net, const GeneratorParameters& p, int fam
       ++report.rejected[std::size_t(RejectionReason::InvalidPolygon)];
       continue;
     }
-    const Box box = grown_bounds(corners, net.h);
     if (net.h > 0) {
       const RejectionReason reason = judge_candidate(net, *polygon, box);
       if (reason != RejectionReason::None) {

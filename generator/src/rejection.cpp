@@ -2,8 +2,9 @@
 #include "dfnkit/generator/rejection.h"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
+#include <span>
 
 #include "dfnkit/kernel/check.h"
 #include "dfnkit/kernel/polygon_intersection.h"
@@ -27,6 +28,15 @@ const char* to_string(RejectionReason reason) {
 
 namespace {
 
+// A convex polygon as the distances see it: its corners and a unit normal (right-hand rule).
+struct View {
+  std::span<const Point3> corners;
+  Point3 normal;
+  std::size_t next(std::size_t k) const { return k + 1 == corners.size() ? 0 : k + 1; }
+};
+
+View view(const kernel::FracturePolygon& p) { return {p.corners(), p.normal_inexact()}; }
+
 double distance_to_segment(const Point3& p, const Point3& a, const Point3& b) {
   const Point3 ab = kernel::sub_inexact(b, a), ap = kernel::sub_inexact(p, a);
   const double len2 = kernel::dot_inexact(ab, ab);
@@ -35,45 +45,25 @@ double distance_to_segment(const Point3& p, const Point3& a, const Point3& b) {
   return kernel::distance_inexact(p, q);
 }
 
-bool on_boundary(const kernel::PointLocation& l) { return l.where != kernel::PolygonLocation::Interior; }
-
-// A segment intersection whose ends come within h of a boundary they do not lie on.
-bool end_near_edge(const kernel::PolygonIntersection& x, const kernel::FracturePolygon& p,
-                   const kernel::FracturePolygon& q, double h) {
-  for (std::size_t e = 0; e < x.count; ++e) {
-    const kernel::IntersectionPoint& end = x.ends[e];
-    if (on_boundary(end.in_first) && on_boundary(end.in_second)) return true;
-    if (!on_boundary(end.in_first) && distance_to_boundary(end.rounded, p) < h) return true;
-    if (!on_boundary(end.in_second) && distance_to_boundary(end.rounded, q) < h) return true;
-  }
-  return false;
+double boundary_distance(const Point3& p, const View& v) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < v.corners.size(); ++k)
+    best = std::min(best, distance_to_segment(p, v.corners[k], v.corners[v.next(k)]));
+  return best;
 }
 
-bool vertex_close(const kernel::FracturePolygon& p, const kernel::FracturePolygon& q, double h) {
-  for (const Point3& c : p.corners())
-    if (distance_to_polygon(c, q) < h) return true;
-  for (const Point3& c : q.corners())
-    if (distance_to_polygon(c, p) < h) return true;
-  return false;
-}
-
-// True when every corner of p lies farther than h from q's plane, all on one side, with a
-// margin above the rounding of the offsets (about 1e-16 of the coordinates): then p is
-// farther than h from all of q (and exactly disjoint from it).
-bool beyond_plane(const kernel::FracturePolygon& p, const kernel::FracturePolygon& q, double h) {
-  const Point3& n = q.normal_inexact();
-  const Point3& o = q.corner(0);
-  double scale = std::max({std::abs(o.x), std::abs(o.y), std::abs(o.z)});
-  for (const Point3& c : p.corners()) scale = std::max({scale, std::abs(c.x), std::abs(c.y), std::abs(c.z)});
-  const double bound = h * (1 + 1e-9) + 1e-12 * scale;
-  int above = 0, below = 0;
-  for (const Point3& c : p.corners()) {
-    const double d = kernel::dot_inexact(kernel::sub_inexact(c, o), n);
-    if (d > bound) ++above;
-    else if (d < -bound) ++below;
-    else return false;
+double polygon_distance(const Point3& p, const View& v) {
+  const Point3& n = v.normal;
+  const double offset = kernel::dot_inexact(kernel::sub_inexact(p, v.corners[0]), n);
+  const Point3 foot{p.x - offset * n.x, p.y - offset * n.y, p.z - offset * n.z};
+  // The foot is inside the convex polygon when it is on the inner side of every edge.
+  bool inside = true;
+  for (std::size_t k = 0; k < v.corners.size() && inside; ++k) {
+    const Point3& a = v.corners[k];
+    const Point3 inward = kernel::cross_inexact(n, kernel::sub_inexact(v.corners[v.next(k)], a));
+    inside = kernel::dot_inexact(kernel::sub_inexact(foot, a), inward) >= 0;
   }
-  return above == 0 || below == 0;
+  return inside ? std::abs(offset) : boundary_distance(p, v);
 }
 
 // Distance between segments ab and cd (Ericson, Real-Time Collision Detection, 5.1.9): the
@@ -100,50 +90,94 @@ double segment_distance(const Point3& a, const Point3& b, const Point3& c, const
 
 // Distance between two exactly disjoint convex polygons: the closest pair is then a corner
 // against the other polygon or a point of each of two edges.
-double disjoint_distance(const kernel::FracturePolygon& p, const kernel::FracturePolygon& q) {
+double disjoint_distance(const View& p, const View& q) {
   double best = std::numeric_limits<double>::infinity();
-  for (const Point3& c : p.corners()) best = std::min(best, distance_to_polygon(c, q));
-  for (const Point3& c : q.corners()) best = std::min(best, distance_to_polygon(c, p));
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::size_t j = 0; j < q.size(); ++j)
-      best = std::min(best, segment_distance(p.corner(i), p.corner(p.next(i)), q.corner(j), q.corner(q.next(j))));
+  for (const Point3& c : p.corners) best = std::min(best, polygon_distance(c, q));
+  for (const Point3& c : q.corners) best = std::min(best, polygon_distance(c, p));
+  for (std::size_t i = 0; i < p.corners.size(); ++i)
+    for (std::size_t j = 0; j < q.corners.size(); ++j)
+      best = std::min(best, segment_distance(p.corners[i], p.corners[p.next(i)], q.corners[j], q.corners[q.next(j)]));
   return best;
+}
+
+// The smallest offset of p's corners from q's plane when they all lie strictly on one side of
+// it, by more than a margin above the rounding of the offsets (about 1e-16 of the
+// coordinates, and the corners' own offsets from their canonical plane); else -1. A positive
+// answer means the polygons are exactly disjoint, at least that far apart.
+double separation(const View& p, const View& q) {
+  const Point3& o = q.corners[0];
+  double scale = std::max({std::abs(o.x), std::abs(o.y), std::abs(o.z)});
+  for (const Point3& c : p.corners) scale = std::max({scale, std::abs(c.x), std::abs(c.y), std::abs(c.z)});
+  const double margin = 1e-12 * scale;
+  double smallest = std::numeric_limits<double>::infinity();
+  int above = 0, below = 0;
+  for (const Point3& c : p.corners) {
+    const double d = kernel::dot_inexact(kernel::sub_inexact(c, o), q.normal);
+    if (d > margin) ++above;
+    else if (d < -margin) ++below;
+    else return -1;
+    smallest = std::min(smallest, std::abs(d) - margin);
+  }
+  return above == 0 || below == 0 ? smallest : -1;
+}
+
+bool on_boundary(const kernel::PointLocation& l) { return l.where != kernel::PolygonLocation::Interior; }
+
+// A segment intersection whose ends come within h of a boundary they do not lie on.
+bool end_near_edge(const kernel::PolygonIntersection& x, const View& p, const View& q, double h) {
+  for (std::size_t e = 0; e < x.count; ++e) {
+    const kernel::IntersectionPoint& end = x.ends[e];
+    if (on_boundary(end.in_first) && on_boundary(end.in_second)) return true;
+    if (!on_boundary(end.in_first) && boundary_distance(end.rounded, p) < h) return true;
+    if (!on_boundary(end.in_second) && boundary_distance(end.rounded, q) < h) return true;
+  }
+  return false;
+}
+
+bool vertex_close(const View& p, const View& q, double h) {
+  for (const Point3& c : p.corners)
+    if (polygon_distance(c, q) < h) return true;
+  for (const Point3& c : q.corners)
+    if (polygon_distance(c, p) < h) return true;
+  return false;
+}
+
+// Newell's normal of a planar polygon's corners, unit.
+Point3 newell_normal(std::span<const Point3> c) {
+  Point3 n{0, 0, 0};
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const Point3& a = c[k];
+    const Point3& b = c[k + 1 == c.size() ? 0 : k + 1];
+    n = {n.x + (a.y - b.y) * (a.z + b.z), n.y + (a.z - b.z) * (a.x + b.x), n.z + (a.x - b.x) * (a.y + b.y)};
+  }
+  const double len = kernel::norm_inexact(n);
+  return {n.x / len, n.y / len, n.z / len};
 }
 
 }  // namespace
 
 double distance_to_boundary(const Point3& p, const kernel::FracturePolygon& polygon) {
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < polygon.size(); ++k)
-    best = std::min(best, distance_to_segment(p, polygon.corner(k), polygon.corner(polygon.next(k))));
-  return best;
+  return boundary_distance(p, view(polygon));
 }
 
 double distance_to_polygon(const Point3& p, const kernel::FracturePolygon& polygon) {
-  const Point3& n = polygon.normal_inexact();
-  const double offset = kernel::dot_inexact(kernel::sub_inexact(p, polygon.corner(0)), n);
-  const Point3 foot{p.x - offset * n.x, p.y - offset * n.y, p.z - offset * n.z};
-  // The foot is inside the convex polygon when it is on the inner side of every edge.
-  bool inside = true;
-  for (std::size_t k = 0; k < polygon.size() && inside; ++k) {
-    const Point3& a = polygon.corner(k);
-    const Point3 edge = kernel::sub_inexact(polygon.corner(polygon.next(k)), a);
-    const Point3 inward = kernel::cross_inexact(n, edge);
-    inside = kernel::dot_inexact(kernel::sub_inexact(foot, a), inward) >= 0;
-  }
-  if (inside) return std::abs(offset);
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < polygon.size(); ++k)
-    best = std::min(best, distance_to_segment(p, polygon.corner(k), polygon.corner(polygon.next(k))));
-  return best;
+  return polygon_distance(p, view(polygon));
 }
 
-RejectionReason judge_pair(const kernel::FracturePolygon& p, const kernel::FracturePolygon& q, double h) {
+bool too_close_across_a_plane(const std::vector<Point3>& candidate, const kernel::FracturePolygon& accepted,
+                              double h) {
+  const View p{candidate, newell_normal(candidate)}, q = view(accepted);
+  const double apart = std::max(separation(p, q), separation(q, p));
+  return apart >= 0 && apart < h && disjoint_distance(p, q) < h;
+}
+
+RejectionReason judge_pair(const kernel::FracturePolygon& first, const kernel::FracturePolygon& second, double h) {
   DFN_ASSERT(h > 0, "judge_pair needs a positive distance");
+  const View p = view(first), q = view(second);
   // Most pairs that pass the box prefilter are far apart across a plane: decided without
   // exact arithmetic.
-  if (beyond_plane(p, q, h) || beyond_plane(q, p, h)) return RejectionReason::None;
-  const kernel::PolygonIntersection x = kernel::intersect_polygons(p, q);
+  if (std::max(separation(p, q), separation(q, p)) >= h) return RejectionReason::None;
+  const kernel::PolygonIntersection x = kernel::intersect_polygons(first, second);
   if (x.is_empty()) return disjoint_distance(p, q) < h ? RejectionReason::TooClose : RejectionReason::None;
   if (x.kind != kernel::IntersectionKind::Segment) return RejectionReason::Touching;
   if (kernel::distance_inexact(x.ends[0].rounded, x.ends[1].rounded) < h) return RejectionReason::ShortIntersection;

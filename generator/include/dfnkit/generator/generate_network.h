@@ -12,7 +12,8 @@
 /// their plane to a few ulps). Polygons are not clipped by the domain: only their centres are
 /// in it. Families are generated in the order given; with rejection on, a candidate is compared
 /// with every accepted fracture of every family whose box, grown by h, meets its own, found
-/// through a uniform grid of boxes.
+/// through a uniform grid of boxes: first cheaply on its corners (too_close_across_a_plane),
+/// then, once its polygon is built and validated, by judge_pair.
 
 #include <array>
 #include <cstdint>
@@ -45,7 +46,7 @@ struct GeneratorReport {
   int fractures = 0;
   std::int64_t candidates = 0;
   std::int64_t rejected = 0;
-  /// Pairs given to judge_pair (after the box prefilter).
+  /// Pairs given to judge_pair (after the box prefilter and the cheap pass).
   std::int64_t pair_tests = 0;
   /// Every family reached its intensity.
   bool complete = true;

@@ -8,6 +8,7 @@
 /// WithinTolerance is a distance of at most tol; its contact segment is not needed here).
 
 #include <cstdint>
+#include <vector>
 
 #include "dfnkit/kernel/fracture_polygon.h"
 
@@ -41,6 +42,13 @@ const char* to_string(RejectionReason reason);
 /// The rule is symmetric in its two polygons. h must be > 0.
 RejectionReason judge_pair(const kernel::FracturePolygon& candidate, const kernel::FracturePolygon& accepted,
                            double h);
+
+/// The cheap part of the rule, for a candidate whose polygon is not built yet: true when the
+/// candidate's corners and the accepted polygon lie on the two sides of a plane of one of
+/// them (so they are exactly disjoint) and their distance is below h. judge_pair then says
+/// TooClose too (up to rounding at the threshold).
+bool too_close_across_a_plane(const std::vector<kernel::Point3>& candidate, const kernel::FracturePolygon& accepted,
+                              double h);
 
 /// Distance from p to the polygon (the lifted corners' polygon, measured in doubles).
 double distance_to_polygon(const kernel::Point3& p, const kernel::FracturePolygon& polygon);
