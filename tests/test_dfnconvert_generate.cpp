@@ -73,11 +73,13 @@ TEST_CASE("generate: the same seed writes the same bytes, another seed others; t
 TEST_CASE("generate: the shipped parameter file works and the report says what happened") {
   const fs::path d = scratch();
   const std::string out = (d / "families.csv").string(), report = (d / "report.json").string();
-  const Run r = run("generate " + std::string(DFNKIT_SOURCE_DIR) + "/examples/families.json -o " + out + " --report " +
-                    report);
+  // A --family before the file is one family, not a list that swallows the file's name.
+  const Run r = run("generate --family radius=0.1,count=3 " + std::string(DFNKIT_SOURCE_DIR) + "/examples/families.json -o " +
+                    out + " --report " + report);
   INFO(r.out);
   REQUIRE(r.code == 0);
-  CHECK_THAT(r.out, Catch::Contains("steep set") && Catch::Contains("flat set") && Catch::Contains("intensity reached"));
+  CHECK_THAT(r.out, Catch::Contains("steep set") && Catch::Contains("flat set") && Catch::Contains("intensity reached") &&
+                        Catch::Contains("family 2: 3 accepted of 3"));
   const std::string json = slurp(report);
   CHECK_THAT(json, Catch::Contains("\"p32\"") && Catch::Contains("\"too_close\"") && Catch::Contains("\"complete\": true"));
 }

@@ -96,7 +96,8 @@ CLI::App* add_generate_command(CLI::App& app, GenerateCommandLine& cli) {
                                "Generate a stochastic fracture network (families: Fisher or uniform orientations, "
                                "power-law, log-normal or constant sizes, P32 or counts) as a .csv or .json list");
   g->add_option("PARAMS", cli.params, "Parameter file (JSON: domain, seed, min_distance, families)")->check(CLI::ExistingFile);
-  g->add_option("--family", cli.families, "A family as key=value,... (repeatable; added after the file's)");
+  g->add_option("--family", cli.families, "A family as key=value,... (repeatable; added after the file's)")
+      ->allow_extra_args(false);
   g->add_option("--domain", cli.domain, "Domain box X0,Y0,Z0,X1,Y1,Z1 (default: the file's, else 0,0,0,1,1,1)");
   g->add_option("--seed", cli.seed, "Random seed: the same seed gives the same network (default: the file's, else 1)");
   g->add_option("--min-distance,--h", cli.min_distance,
