@@ -5,6 +5,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -128,4 +129,49 @@ TEST_CASE("generate: a small network meshes with dfnconvert mesh and passes dfnc
   const Run c2 = run("check " + msh2 + " --fractures " + json + " --tol-dist 0.01");
   INFO(c2.out);
   CHECK(c2.code == 0);
+}
+
+namespace {
+
+// The largest spread of coordinate `axis` within one fracture row of a generated CSV.
+double largest_spread(const std::string& csv, int axis) {
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);  // the domain row
+  double worst = 0;
+  while (std::getline(lines, line)) {
+    std::istringstream fields(line);
+    std::string field;
+    double lo = 1e300, hi = -1e300;
+    for (int k = 0; std::getline(fields, field, ','); ++k)
+      if (k % 3 == axis) lo = std::min(lo, std::stod(field)), hi = std::max(hi, std::stod(field));
+    worst = std::max(worst, hi - lo);
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("generate: theta/phi, trend/plunge and strike/dip name the poles as dfnWorks users mean them") {
+  const fs::path d = scratch();
+  const std::string out = (d / "poles.csv").string();
+  const std::string tail = ",kappa=1e6,radius=0.2,count=30,shape=rectangle -o " + out + " --quiet";
+  // A pole along +z (theta 0), or plunging 90 degrees: horizontal fractures, z constant.
+  for (const std::string pole : {"theta=0,phi=0", "trend=0,plunge=90"}) {
+    REQUIRE(run("generate --family " + pole + tail).code == 0);
+    CHECK(largest_spread(slurp(out), 2) < 0.01);
+    CHECK(largest_spread(slurp(out), 0) > 0.3);
+  }
+  // Vertical planes striking north (strike 0, dip 90), or a pole along x (theta 90, phi 0;
+  // trend 90, plunge 0): x constant.
+  for (const std::string pole : {"strike=0,dip=90", "theta=90,phi=0", "trend=90,plunge=0"}) {
+    REQUIRE(run("generate --family " + pole + tail).code == 0);
+    CHECK(largest_spread(slurp(out), 0) < 0.01);
+    CHECK(largest_spread(slurp(out), 2) > 0.3);
+  }
+  // A pole along y (trend 0, plunge 0; theta 90, phi 90): y constant.
+  for (const std::string pole : {"trend=0,plunge=0", "theta=90,phi=90", "strike=90,dip=90"}) {
+    REQUIRE(run("generate --family " + pole + tail).code == 0);
+    CHECK(largest_spread(slurp(out), 1) < 0.01);
+  }
 }

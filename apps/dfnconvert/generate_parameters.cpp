@@ -93,6 +93,7 @@ void read_size(const json& o, FamilySpec& f, const std::string& where) {
   if (law == "tpl" || law == "power_law" || law == "powerlaw") s.law = SizeLaw::PowerLaw;
   else if (law == "lognormal" || law == "log_normal") s.law = SizeLaw::LogNormal;
   else if (law == "constant") s.law = SizeLaw::Constant;
+  else if (law == "exp" || law == "exponential") fail(where, "the exponential size law is not supported yet (use tpl, lognormal or constant)");
   else fail(where, "distribution must be tpl, lognormal or constant (got " + law + ")");
   if (s.law == SizeLaw::LogNormal) {
     s.r_min = 0;
@@ -108,8 +109,10 @@ void read_size(const json& o, FamilySpec& f, const std::string& where) {
   if (const char* k = which(o, {"min_radius", "r_min"})) s.r_min = number(o, k, where);
   if (const char* k = which(o, {"max_radius", "r_max"})) s.r_max = number(o, k, where);
   if (s.law == SizeLaw::Constant) {
-    if (!o.contains("radius")) fail(where, "a constant size needs \"radius\"");
-    s.r_min = s.r_max = number(o, "radius", where);
+    // dfnWorks names the constant radius "constant".
+    const char* k = which(o, {"radius", "constant"});
+    if (!k) fail(where, "a constant size needs \"radius\"");
+    s.r_min = s.r_max = number(o, k, where);
   }
 }
 
@@ -151,7 +154,7 @@ FamilySpec family_from_json(const json& o, const std::string& where) {
   static const std::set<std::string> known = {
       "name",     "orientation", "kappa",  "trend",      "plunge",     "theta",        "phi",
       "strike",   "dip",         "beta",   "distribution", "alpha",    "min_radius",   "r_min",
-      "max_radius", "r_max",     "log_mean", "log_std",  "log_sd",     "radius",       "shape",
+      "max_radius", "r_max",     "log_mean", "log_std",  "log_sd",     "radius",   "constant",       "shape",
       "number_of_points", "n_vertices", "aspect_ratio", "aspect", "count", "number", "p32", "domain"};
   for (const auto& [key, value] : o.items())
     if (!known.count(key)) fail(where, "unknown key \"" + key + "\"");
