@@ -42,8 +42,8 @@ class BoxGrid {
   double cell_[3];
   std::vector<std::vector<std::uint32_t>> cells_;
   std::vector<std::uint32_t> large_;
-  std::vector<std::uint32_t> stamp_;  // per box: the last query that visited it
-  std::uint32_t query_ = 0;
+  std::vector<std::uint64_t> stamp_;  // per box: the last query that visited it (64 bits: never wraps)
+  std::uint64_t query_ = 0;
 };
 
 template <class Visit>
