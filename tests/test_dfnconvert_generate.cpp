@@ -99,6 +99,7 @@ TEST_CASE("generate: bad parameters exit 1 or 2 naming what is wrong, and write 
   CHECK(two.code == 1);
   CHECK_THAT(two.out, Catch::Contains("exactly one intensity"));
   CHECK(run("generate --domain 0,0,0,1,1 --family radius=1,count=3 -o " + out).code == 2);
+  CHECK(run("generate --seed -1 --family radius=1,count=3 -o " + out).code == 2);
   const Run ext = run("generate --family radius=1,count=3 -o " + (d / "bad.geo").string());
   CHECK(ext.code == 1);
   CHECK_FALSE(fs::exists(out));

@@ -99,7 +99,8 @@ CLI::App* add_generate_command(CLI::App& app, GenerateCommandLine& cli) {
   g->add_option("--family", cli.families, "A family as key=value,... (repeatable; added after the file's)")
       ->allow_extra_args(false);
   g->add_option("--domain", cli.domain, "Domain box X0,Y0,Z0,X1,Y1,Z1 (default: the file's, else 0,0,0,1,1,1)");
-  g->add_option("--seed", cli.seed, "Random seed: the same seed gives the same network (default: the file's, else 1)");
+  g->add_option("--seed", cli.seed, "Random seed: the same seed gives the same network (default: the file's, else 1)")
+      ->check(CLI::NonNegativeNumber);
   g->add_option("--min-distance,--h", cli.min_distance,
                 "FRAM-like rejection at this distance h (0: off; default: the file's, else 0)")
       ->check(CLI::NonNegativeNumber);
