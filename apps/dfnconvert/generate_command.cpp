@@ -21,8 +21,7 @@ namespace {
 
 const char* kGenerateExamples = R"(Examples:
   # 200 fractures of one Fisher family, power-law radii, in a 10 m box:
-  dfnconvert generate --domain 0,0,0,10,10,10 --seed 7 \
-      --family kappa=20,trend=45,plunge=30,alpha=2.5,min_radius=0.5,max_radius=5,count=200 -o net.csv
+  dfnconvert generate --domain 0,0,0,10,10,10 --seed 7 --family kappa=20,trend=45,plunge=30,alpha=2.5,min_radius=0.5,max_radius=5,count=200 -o net.csv
   # Families from a parameter file (examples/families.json), FRAM-like rejection at h = 0.05,
   # written as a thesis JSON that `dfnconvert mesh net.json` meshes on a 10x10x10 grid:
   dfnconvert generate examples/families.json --min-distance 0.05 --cells 10,10,10 -o net.json
