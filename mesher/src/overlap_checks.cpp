@@ -15,6 +15,12 @@
 namespace dfn::mesher::detail {
 namespace {
 
+// Faces the attempt added (pieces of the surface, and the cones of a break-down), as
+// opposed to the children of refined faces, which tile their fathers.
+bool added_face(const SkeletonMesh& m, Index g, Index first_face) {
+  return g >= first_face && m.face(g).father == kNone;
+}
+
 // The ribs of the faces made from `first_face` on and of the shells of the polyhedra made
 // from `first_polyhedron` on: every rib whose rolodex or owners the attempt changed.
 std::vector<Index> touched_ribs(const SkeletonMesh& m, Index first_face, Index first_polyhedron) {
@@ -49,33 +55,43 @@ Box box_of(const SkeletonMesh& m, const std::array<Index, 3>& t) {
 }
 
 // Two triangles of polyhedron p's shell that meet other than as neighbours on a surface
-// (or one flat triangle, twice), as its index pair; {-1, -1} when the shell is an embedded
-// surface. A sweep over the boxes sorted by their lowest x: the cost is that of the pairs
-// whose boxes meet.
-std::array<int, 2> shell_self_contact(const SkeletonMesh& m, Index p, std::vector<OrientedFace>& shell,
-                                      std::vector<std::array<Index, 3>>& tris) {
+// (or one flat new triangle, twice), as its index pair; {-1, -1} when the shell is an embedded
+// surface.
+std::array<int, 2> shell_self_contact(const SkeletonMesh& m, Index p, Index first_face,
+                                      std::vector<OrientedFace>& shell, std::vector<std::array<Index, 3>>& tris) {
   outward_shell_triangles(m, p, shell, tris);
+  // Which triangles come from faces the attempt added: the others tile faces that were
+  // checked when they were added (or are coarse), and nodes never move.
+  std::vector<std::uint8_t> is_new;
+  for (OrientedFace o : shell) {
+    const std::uint8_t fresh = added_face(m, face_of(o), first_face);
+    is_new.insert(is_new.end(), std::size_t(m.face(face_of(o)).corner_count() - 2), fresh);
+  }
   const int n = int(tris.size());
   std::vector<Box> boxes(tris.size());
-  std::vector<int> order(tris.size());
+  std::vector<int> fresh;
   for (int i = 0; i < n; ++i) {
     const auto& t = tris[std::size_t(i)];
-    if (kernel::are_collinear(m.node(t[0]), m.node(t[1]), m.node(t[2]))) return {i, i};
     boxes[std::size_t(i)] = box_of(m, t);
-    order[std::size_t(i)] = i;
+    if (!is_new[std::size_t(i)]) continue;
+    if (kernel::are_collinear(m.node(t[0]), m.node(t[1]), m.node(t[2]))) return {i, i};
+    fresh.push_back(i);
   }
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return boxes[std::size_t(a)][0].x < boxes[std::size_t(b)][0].x; });
-  for (int i = 0; i < n; ++i) {
-    const Box& u = boxes[std::size_t(order[std::size_t(i)])];
-    for (int j = i + 1; j < n && boxes[std::size_t(order[std::size_t(j)])][0].x <= u[1].x; ++j) {
-      const Box& v = boxes[std::size_t(order[std::size_t(j)])];
-      if (v[0].y > u[1].y || u[0].y > v[1].y || v[0].z > u[1].z || u[0].z > v[1].z) continue;
-      const auto &a = tris[std::size_t(order[std::size_t(i)])], &b = tris[std::size_t(order[std::size_t(j)])];
+  auto meet = [&](const Box& u, const Box& v) {
+    return !(v[0].x > u[1].x || u[0].x > v[1].x || v[0].y > u[1].y || u[0].y > v[1].y || v[0].z > u[1].z ||
+             u[0].z > v[1].z);
+  };
+  // Each new triangle against every other (a new pair once): the new ones are the few pieces
+  // of this cut, the old ones can be many, on planes where a sweep along one axis would meet
+  // them all.
+  for (int i : fresh)
+    for (int j = 0; j < n; ++j) {
+      if (j == i || (is_new[std::size_t(j)] && j < i) || !meet(boxes[std::size_t(i)], boxes[std::size_t(j)])) continue;
+      const auto &a = tris[std::size_t(i)], &b = tris[std::size_t(j)];
       if (kernel::triangle_pair_contact(m.node(a[0]), m.node(a[1]), m.node(a[2]), m.node(b[0]), m.node(b[1]),
                                         m.node(b[2])) == kernel::TrianglePairContact::Overlapping)
-        return {order[std::size_t(i)], order[std::size_t(j)]};
+        return {i, j};
     }
-  }
   return {-1, -1};
 }
 
@@ -133,7 +149,7 @@ void refuse_overlaps(SkeletonMesh& m, const Fracture& f, Index first_face, Index
   std::vector<std::array<Index, 3>> tris;
   for (Index p = first_polyhedron; p < Index(m.polyhedron_count()); ++p) {
     if (!m.polyhedron(p).alive) continue;
-    const auto pair = shell_self_contact(m, p, shell, tris);
+    const auto pair = shell_self_contact(m, p, first_face, shell, tris);
     if (pair[0] < 0) continue;
     std::vector<Point3> near;
     for (int i : pair)
