@@ -10,6 +10,7 @@ add_library(dfnkit_converters STATIC
   src/base64.cpp
   src/box.cpp
   src/exodus.cpp
+  src/exodus_sets.cpp
   src/fracture_csv.cpp
   src/fracture_geo.cpp
   src/fracture_json.cpp

@@ -12,7 +12,7 @@ packages=(
   # tests and benchmarks
   catch2 librapidcheck-dev libbenchmark-dev
   # independent readers our files are checked against
-  gmsh python3-gmsh python3-meshio python3-numpy python3-netcdf4
+  gmsh python3-gmsh python3-meshio python3-numpy python3-netcdf4 netcdf-bin
   # the layout check (scripts/check_structure.py) reads function extents with ctags
   universal-ctags
 )

@@ -69,6 +69,19 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_two_scale_check.cpp)
   target_compile_definitions(test_two_scale_check PRIVATE DFNKIT_PYTHON="${DFNKIT_PYTHON}"
                              DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
 endif()
+# Exodus side sets and node sets, read back with the exodusII library itself, on boxes and on
+# a two-scale mesh of the mesher.
+if(TARGET dfnkit::mesher)
+  dfnkit_add_test(exodus_sets dfnkit::converters dfnkit::mesher ${DFNKIT_EXODUS_LIBRARY})
+  target_include_directories(test_exodus_sets PRIVATE ${DFNKIT_EXODUS_INCLUDE})
+  target_compile_definitions(test_exodus_sets PRIVATE DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
+  # Independent readers of a file dfnconvert writes: netCDF4, meshio, ncdump (exit 77: skipped).
+  set(_exo_py "exodus_sets: netCDF4, meshio and ncdump read dfnconvert's blocks, side sets, node sets and variables")
+  add_test(NAME "${_exo_py}"
+           COMMAND ${DFNKIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/exodus_sets.py $<TARGET_FILE:dfnconvert>
+                   ${DFNKIT_TEST_DATA} ${CMAKE_CURRENT_BINARY_DIR}/scratch/exodus_py)
+  set_tests_properties("${_exo_py}" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
 if(TARGET dfnkit_tetgen_adapter AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_tetgen_adapter.cpp)
   dfnkit_add_test(tetgen_adapter dfnkit::tetgen_adapter)
 endif()

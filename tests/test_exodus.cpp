@@ -325,6 +325,8 @@ with open(sys.argv[2], "w") as out:
         v = np.concatenate(m.cell_data[name])
         out.write("cell_data %s %d\n" % (name, len(v)))
         out.write(" ".join(str(int(x)) if x == int(x) else repr(float(x)) for x in v) + "\n")
+    for name in sorted(m.point_sets):
+        out.write("point_set %s %s\n" % (name, " ".join(str(int(v)) for v in m.point_sets[name])))
 )PY";
 
 std::string meshio_type(CellType t) {
@@ -377,13 +379,34 @@ std::string expected_dump(const Mesh& m) {
       order.push_back(c);
     }
   }
+  // Element variables, by name: coarse_id, dim, entity (when any is nonzero), physical.
   o << "cell_data coarse_id " << order.size() << "\n";
   for (std::size_t i = 0; i < order.size(); ++i)
     o << (i ? " " : "") << (m.cell_coarse_id.empty() ? -1 : m.cell_coarse_id[order[i]]);
   o << "\n";
+  o << "cell_data dim " << order.size() << "\n";
+  for (std::size_t i = 0; i < order.size(); ++i) o << (i ? " " : "") << cell_dimension(m.cell_types[order[i]]);
+  o << "\n";
   if (std::any_of(m.cell_entity.begin(), m.cell_entity.end(), [](int e) { return e != 0; })) {
     o << "cell_data entity " << order.size() << "\n";
     for (std::size_t i = 0; i < order.size(); ++i) o << (i ? " " : "") << m.cell_entity[order[i]];
+    o << "\n";
+  }
+  o << "cell_data physical " << order.size() << "\n";
+  for (std::size_t i = 0; i < order.size(); ++i) o << (i ? " " : "") << m.cell_physical[order[i]];
+  o << "\n";
+  // Node sets (meshio's point sets): named groups of lines and points, and fracture surfaces.
+  std::map<std::string, std::set<std::int64_t>> sets;
+  for (const PhysicalGroup& g : m.physical_groups) {
+    const bool fracture = g.name.rfind("fracture_", 0) == 0 && g.name.find("_boundary") == std::string::npos;
+    if (g.name.empty() || g.dim > 2 || (g.dim == 2 && !fracture)) continue;
+    for (std::size_t c = 0; c < m.cell_count(); ++c)
+      if (cell_dimension(m.cell_types[c]) == g.dim && m.cell_physical[c] == g.tag)
+        sets[g.name].insert(m.cell(c), m.cell(c) + m.cell_size(c));
+  }
+  for (const auto& [name, nodes] : sets) {
+    o << "point_set " << name;
+    for (std::int64_t v : nodes) o << " " << v;
     o << "\n";
   }
   return o.str();

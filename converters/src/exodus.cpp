@@ -22,6 +22,7 @@
 #include "dfnkit/io/parse_error.h"
 #include "dfnkit/kernel/check.h"
 #include "dfnkit/kernel/error.h"
+#include "exodus_sets.h"
 #include "mesh_writable.h"
 
 namespace dfn::io {
@@ -85,9 +86,7 @@ bool cell_type_from_exodus(const std::string& name, CellType& out) {
   return false;
 }
 
-std::string default_block_name(int dim, int tag) {
-  return "block_" + std::to_string(dim) + "_" + std::to_string(tag);
-}
+using detail::default_block_name;
 
 // A path for the library to write, beside the target, removed unless released.
 class TemporaryPath {
@@ -203,6 +202,50 @@ std::vector<Block> make_blocks(const Mesh& m) {
   return blocks;
 }
 
+// Side sets or node sets with their names (the groups' names: ss_names, ns_names).
+void write_sets(const ExodusFile& f, ex_entity_type type, const std::vector<detail::ExodusSet>& sets) {
+  if (sets.empty()) return;
+  const int id = f.id();
+  for (const detail::ExodusSet& s : sets) {
+    f.check(ex_put_set_param(id, type, s.id, std::int64_t(s.entries.size()), 0), "ex_put_set_param");
+    f.check(ex_put_set(id, type, s.id, s.entries.data(), s.sides.empty() ? nullptr : s.sides.data()), "ex_put_set");
+  }
+  std::vector<const char*> names;
+  for (const detail::ExodusSet& s : sets) names.push_back(s.name.c_str());
+  f.check(ex_put_names(id, type, const_cast<char**>(names.data())), "ex_put_names (sets)");
+}
+
+// The element variables coarse_id, physical and dim, and entity when any is nonzero, at one
+// time step (t = 0).
+void write_variables(const ExodusFile& f, const Mesh& m, const std::vector<Block>& blocks) {
+  if (blocks.empty()) return;
+  const int id = f.id();
+  const bool with_entity = std::any_of(m.cell_entity.begin(), m.cell_entity.end(), [](int e) { return e != 0; });
+  const int nvars = with_entity ? 4 : 3;
+  const char* vars[4] = {"coarse_id", "physical", "dim", "entity"};
+  f.check(ex_put_variable_param(id, EX_ELEM_BLOCK, nvars), "ex_put_variable_param");
+  f.check(ex_put_variable_names(id, EX_ELEM_BLOCK, nvars, const_cast<char**>(vars)), "ex_put_variable_names");
+  std::vector<int> truth(blocks.size() * std::size_t(nvars), 1);
+  f.check(ex_put_truth_table(id, EX_ELEM_BLOCK, int(blocks.size()), nvars, truth.data()), "ex_put_truth_table");
+  const double time = 0.0;
+  f.check(ex_put_time(id, 1, &time), "ex_put_time");
+  std::vector<double> v;
+  for (const Block& b : blocks) {
+    for (int var = 1; var <= nvars; ++var) {
+      v.clear();
+      for (std::size_t cell : b.cells) {
+        switch (var) {
+          case 1: v.push_back(m.cell_coarse_id.empty() ? -1.0 : double(m.cell_coarse_id[cell])); break;
+          case 2: v.push_back(double(b.physical)); break;
+          case 3: v.push_back(double(cell_dimension(b.type))); break;
+          default: v.push_back(double(m.cell_entity[cell])); break;
+        }
+      }
+      f.check(ex_put_var(id, 1, EX_ELEM_BLOCK, var, b.id, std::int64_t(v.size()), v.data()), "ex_put_var");
+    }
+  }
+}
+
 void write_exodus_to(const Mesh& m, const std::string& target, const std::string& tmp) {
   const std::vector<Block> blocks = make_blocks(m);
   const std::size_t n = m.node_count(), c = m.cell_count();
@@ -223,11 +266,24 @@ void write_exodus_to(const Mesh& m, const std::string& target, const std::string
   if (id < 0) f.fail("ex_create");
   f.set_id(id);
 
+  // Exodus numbers elements block after block.
+  std::vector<std::int64_t> element_number(c);
+  {
+    std::int64_t k = 0;
+    for (const Block& b : blocks)
+      for (std::size_t cell : b.cells) element_number[cell] = ++k;
+  }
+  const detail::ExodusSets sets = detail::make_exodus_sets(m, element_number);
+
   std::size_t longest = 32;
   for (const Block& b : blocks) longest = std::max(longest, b.name.size());
+  for (const auto* list : {&sets.side_sets, &sets.node_sets})
+    for (const detail::ExodusSet& s : *list) longest = std::max(longest, s.name.size());
   longest = std::max(longest, std::strlen(kOrderMapName));
   f.check(ex_set_max_name_length(id, int(longest)), "ex_set_max_name_length");
-  f.check(ex_put_init(id, "dfnkit mesh", 3, std::int64_t(n), std::int64_t(c), std::int64_t(blocks.size()), 0, 0), "ex_put_init");
+  f.check(ex_put_init(id, "dfnkit mesh", 3, std::int64_t(n), std::int64_t(c), std::int64_t(blocks.size()),
+                      std::int64_t(sets.node_sets.size()), std::int64_t(sets.side_sets.size())),
+          "ex_put_init");
 
   {
     std::vector<double> x(n), y(n), z(n);
@@ -267,6 +323,9 @@ void write_exodus_to(const Mesh& m, const std::string& target, const std::string
     }
   }
 
+  write_sets(f, EX_SIDE_SET, sets.side_sets);
+  write_sets(f, EX_NODE_SET, sets.node_sets);
+
   if (!m.node_tags.empty()) f.check(ex_put_id_map(id, EX_NODE_MAP, m.node_tags.data()), "ex_put_id_map (nodes)");
   // Exodus numbers elements block after block; both maps are in that order.
   std::vector<std::int64_t> order;
@@ -287,27 +346,7 @@ void write_exodus_to(const Mesh& m, const std::string& target, const std::string
     f.check(ex_put_name(id, EX_ELEM_MAP, 1, kOrderMapName), "ex_put_name (element map)");
   }
 
-  const bool with_entity = std::any_of(m.cell_entity.begin(), m.cell_entity.end(), [](int e) { return e != 0; });
-  if (!blocks.empty()) {
-    const int nvars = with_entity ? 2 : 1;
-    const char* vars[2] = {"coarse_id", "entity"};
-    f.check(ex_put_variable_param(id, EX_ELEM_BLOCK, nvars), "ex_put_variable_param");
-    f.check(ex_put_variable_names(id, EX_ELEM_BLOCK, nvars, const_cast<char**>(vars)), "ex_put_variable_names");
-    std::vector<int> truth(blocks.size() * std::size_t(nvars), 1);
-    f.check(ex_put_truth_table(id, EX_ELEM_BLOCK, int(blocks.size()), nvars, truth.data()), "ex_put_truth_table");
-    const double time = 0.0;
-    f.check(ex_put_time(id, 1, &time), "ex_put_time");
-    std::vector<double> v;
-    for (const Block& b : blocks) {
-      v.clear();
-      for (std::size_t cell : b.cells) v.push_back(m.cell_coarse_id.empty() ? -1.0 : double(m.cell_coarse_id[cell]));
-      f.check(ex_put_var(id, 1, EX_ELEM_BLOCK, 1, b.id, std::int64_t(v.size()), v.data()), "ex_put_var (coarse_id)");
-      if (!with_entity) continue;
-      v.clear();
-      for (std::size_t cell : b.cells) v.push_back(double(m.cell_entity[cell]));
-      f.check(ex_put_var(id, 1, EX_ELEM_BLOCK, 2, b.id, std::int64_t(v.size()), v.data()), "ex_put_var (entity)");
-    }
-  }
+  write_variables(f, m, blocks);
   f.close();
 }
 
@@ -583,7 +622,9 @@ class ExodusReader {
     }
 
     read_blocks(p, mesh);
+    SetCells sets = read_sets(p, mesh);
     read_order(mesh);
+    append_sets(mesh, sets);
     if (std::all_of(mesh.cell_coarse_id.begin(), mesh.cell_coarse_id.end(), [](std::int64_t v) { return v == -1; }))
       mesh.cell_coarse_id.clear();
     std::string why;
@@ -743,6 +784,112 @@ class ExodusReader {
       f_.check(ex_get_partial_id_map(id, EX_ELEM_MAP, 1, total, tags.data()), "ex_get_partial_id_map (elements)");
       if (!is_identity(tags)) mesh.cell_tags = std::move(tags);
     }
+  }
+
+  // Cells from the side sets and node sets that no group of the blocks holds already (files
+  // from other writers; dfnkit's own sets repeat its groups). Read while the cells are in file
+  // order, where element k is cell k - 1.
+  struct SetCells {
+    std::vector<PhysicalGroup> groups;  // tags given when appended
+    std::vector<std::size_t> group;     // per cell
+    std::vector<CellType> types;
+    std::vector<std::int64_t> nodes;    // 4 per cell, 0-based
+  };
+
+  // A group named `name` among the blocks' groups of dimension min_dim..2, or among the sets'.
+  static bool has_group(const Mesh& mesh, const SetCells& sets, const std::string& name, int min_dim) {
+    for (const PhysicalGroup& g : mesh.physical_groups)
+      if (g.name == name && g.dim >= min_dim && g.dim <= 2) return true;
+    for (const PhysicalGroup& g : sets.groups)
+      if (g.name == name) return true;
+    return false;
+  }
+
+  SetCells read_sets(const ex_init_params& p, const Mesh& mesh) {
+    SetCells out;
+    const std::int64_t budget = 64 * std::max<std::int64_t>(file_size_, 1024);
+    for (const ex_entity_type type : {EX_SIDE_SET, EX_NODE_SET}) {
+      const bool sides = type == EX_SIDE_SET;
+      const std::int64_t count = sides ? p.num_side_sets : p.num_node_sets;
+      if (count <= 0) continue;
+      if (count > budget) fail("the header announces " + std::to_string(count) + (sides ? " side" : " node") + " sets");
+      std::vector<std::int64_t> ids(room(sides ? "ss_prop1" : "ns_prop1", std::size_t(count)));
+      f_.check(ex_get_ids(f_.id(), type, ids.data()), "ex_get_ids (sets)");
+      ids.resize(std::size_t(count));
+      std::vector<char> name_buf(std::size_t(name_length_) + 1);
+      for (std::size_t i = 0; i < ids.size(); ++i) {
+        const std::int64_t sid = ids[i];
+        std::fill(name_buf.begin(), name_buf.end(), '\0');
+        f_.check(ex_get_name(f_.id(), type, sid, name_buf.data()), "ex_get_name (set)");
+        std::string name = trimmed(name_buf.data());
+        if (name.empty()) name = (sides ? "side_set_" : "node_set_") + std::to_string(sid);
+        if (has_group(mesh, out, name, sides ? 2 : 0)) continue;
+        read_set(type, sid, i + 1, name, p, mesh, budget, out);
+      }
+    }
+    return out;
+  }
+
+  // Set `sid`, the index-th of its type in the file (netCDF variables elem_ss<index>, ...).
+  void read_set(ex_entity_type type, std::int64_t sid, std::size_t index, const std::string& name, const ex_init_params& p,
+                const Mesh& mesh, std::int64_t budget, SetCells& out) {
+    const bool sides = type == EX_SIDE_SET;
+    const std::string label = std::string(sides ? "side set " : "node set ") + std::to_string(sid) + " (\"" + name + "\")";
+    std::int64_t n = 0, ndf = 0;
+    f_.check(ex_get_set_param(f_.id(), type, sid, &n, &ndf), "ex_get_set_param");
+    if (n < 0 || n > budget) fail(label + " announces " + std::to_string(n) + " entries");
+    if (n == 0) return;
+    const std::string k = std::to_string(index);
+    const std::size_t size = sides ? std::max(room(("elem_ss" + k).c_str(), std::size_t(n)), room(("side_ss" + k).c_str(), std::size_t(n)))
+                                   : room(("node_ns" + k).c_str(), std::size_t(n));
+    std::vector<std::int64_t> entries(size), extra(sides ? size : 0);
+    f_.check(ex_get_set(f_.id(), type, sid, entries.data(), sides ? extra.data() : nullptr), "ex_get_set");
+    const std::size_t group = out.groups.size();
+    out.groups.push_back({sides ? 2 : 0, 0, name});
+    entries.resize(std::size_t(n));
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+      std::int64_t nodes[4] = {-1, -1, -1, -1};
+      CellType t = CellType::Point;
+      if (sides) {
+        const std::int64_t e = entries[k], s = extra[k];
+        if (e < 1 || e > std::int64_t(mesh.cell_count()))
+          fail(label + " refers to element " + std::to_string(e) + "; the file has " + std::to_string(mesh.cell_count()));
+        const std::size_t c = std::size_t(e - 1);
+        const std::span<const std::uint8_t> corners = detail::exodus_side_corners(mesh.cell_types[c], int(s));
+        if (corners.empty())
+          fail(label + ": element " + std::to_string(e) + " (" + to_string(mesh.cell_types[c]) + ") has no side " + std::to_string(s));
+        for (std::size_t i = 0; i < corners.size(); ++i) nodes[i] = mesh.cell(c)[corners[i]];
+        t = corners.size() == 3 ? CellType::Triangle : CellType::Quadrangle;
+      } else {
+        if (entries[k] < 1 || entries[k] > p.num_nodes)
+          fail(label + " refers to node " + std::to_string(entries[k]) + "; the file has " + std::to_string(p.num_nodes));
+        nodes[0] = entries[k] - 1;
+      }
+      out.group.push_back(group);
+      out.types.push_back(t);
+      out.nodes.insert(out.nodes.end(), nodes, nodes + 4);
+    }
+  }
+
+  // The sets' cells after the blocks' cells, each set a group with a fresh tag of its dimension.
+  static void append_sets(Mesh& mesh, SetCells& sets) {
+    if (sets.types.empty()) return;
+    int max_tag[4] = {0, 0, 0, 0};
+    for (const PhysicalGroup& g : mesh.physical_groups)
+      if (g.dim >= 0 && g.dim <= 3) max_tag[g.dim] = std::max(max_tag[g.dim], g.tag);
+    for (std::size_t c = 0; c < mesh.cell_count(); ++c) {
+      const int d = cell_dimension(mesh.cell_types[c]);
+      max_tag[d] = std::max(max_tag[d], mesh.cell_physical[c]);
+    }
+    for (PhysicalGroup& g : sets.groups) g.tag = ++max_tag[g.dim];
+    std::int64_t next_tag = 0;
+    for (std::int64_t t : mesh.cell_tags) next_tag = std::max(next_tag, t);
+    for (std::size_t k = 0; k < sets.types.size(); ++k) {
+      const PhysicalGroup& g = sets.groups[sets.group[k]];
+      mesh.add_cell(sets.types[k], sets.nodes.data() + 4 * k, g.tag, 0, mesh.cell_tags.empty() ? -1 : ++next_tag, -1);
+    }
+    // (Every set group has cells: empty sets make none.)
+    mesh.physical_groups.insert(mesh.physical_groups.end(), sets.groups.begin(), sets.groups.end());
   }
 
   // dfnkit's element order map restores the cell order the blocks changed.
