@@ -12,6 +12,7 @@ add_library(dfnkit_converters STATIC
   src/exodus.cpp
   src/exodus_sets.cpp
   src/fracture_csv.cpp
+  src/fracture_dfnworks.cpp
   src/fracture_geo.cpp
   src/fracture_json.cpp
   src/fracture_list.cpp

@@ -1,9 +1,11 @@
-// fractures_fuzz: libFuzzer target for the fracture-list readers (dfn::io: CSV, JSON, .geo).
+// fractures_fuzz: libFuzzer target for the fracture-list readers (dfn::io: CSV, JSON, .geo,
+// dfnWorks polygons).
 //
-// Input: the first byte chooses the reader (its value modulo 4: 0 CSV, 1 JSON fracture list,
-// 2 .geo, 3 whole thesis configuration); bit 2 of that byte turns the .geo split-edge
-// tolerance off (exact cleaning only). The remaining bytes are the file's text. Seed files in
-// fuzz/corpus/fractures start with the ASCII digit '0'..'3' (or '4'..'7'), so they are readable.
+// Input: the first byte chooses the reader: with bit 3 set, dfnWorks' polygon files; else its
+// value modulo 4: 0 CSV, 1 JSON fracture list, 2 .geo, 3 whole thesis configuration. Bit 2
+// of that byte turns the .geo split-edge tolerance off (exact cleaning only). The remaining
+// bytes are the file's text. Seed files in fuzz/corpus/fractures start with the ASCII digit
+// '0'..'3' (or '4'..'7'), or '8' for dfnWorks, so they are readable.
 //
 // A reader may accept the text or reject it with a dfn::kernel::InputError whose message is
 // one line. Anything else is a finding, and so is an accepted list that breaks the readers'
@@ -20,6 +22,7 @@
 #include <string_view>
 
 #include "dfnkit/io/fracture_csv.h"
+#include "dfnkit/io/fracture_dfnworks.h"
 #include "dfnkit/io/fracture_geo.h"
 #include "dfnkit/io/fracture_json.h"
 #include "dfnkit/io/fracture_list.h"
@@ -28,7 +31,7 @@
 
 namespace {
 
-const char* const kReaders[] = {"csv", "json", "geo", "config"};
+const char* const kReaders[] = {"csv", "json", "geo", "config", "dfnworks"};
 
 [[noreturn]] void finding(int mode, std::string_view text, const std::string& what) {
   std::fprintf(stderr,
@@ -62,7 +65,7 @@ void check(int mode, std::string_view text, const dfn::io::FractureList& list) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  const int mode = data[0] % 4;
+  const int mode = (data[0] & 8) ? 4 : data[0] % 4;
   const std::string_view text(reinterpret_cast<const char*>(data + 1), size - 1);
   dfn::io::FractureReadOptions options;
   if (data[0] & 4) options.geo_split_tolerance = 0;
@@ -76,6 +79,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         break;
       case 2:
         check(mode, text, dfn::io::parse_fractures_geo(text, "fuzz.geo", options));
+        break;
+      case 4:
+        check(mode, text, dfn::io::parse_fractures_dfnworks(text, "fuzz.dat", options));
         break;
       default: {
         dfn::io::DfnConfigOptions config;

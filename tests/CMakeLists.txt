@@ -41,7 +41,7 @@ find_program(DFNKIT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 # Gmsh's SICN against python3-gmsh.
 target_compile_definitions(test_quality PRIVATE DFNKIT_PYTHON="${DFNKIT_PYTHON}"
                            DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
-foreach(module mesh msh vtu exodus fracture_list box polygon_area)
+foreach(module mesh msh vtu exodus fracture_list fracture_dfnworks box polygon_area)
   dfnkit_add_test(${module} dfnkit::converters)
   target_compile_definitions(test_${module} PRIVATE DFNKIT_PYTHON="${DFNKIT_PYTHON}"
                              DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")

@@ -486,3 +486,44 @@ TEST_CASE("dfnconvert mesh: a fracture outside the box is an error unless --allo
   CHECK(tri[0] > 0);
   CHECK(tri[1] == 0);
 }
+
+TEST_CASE("dfnconvert mesh: dfnWorks' example polygons.dat, by extension or --fracture-format, meshes and passes check") {
+  const fs::path d = scratch() / "dfnworks";
+  fs::create_directories(d);
+  const std::string dat = std::string(DFNKIT_TEST_DATA) + "/dfnworks/user_polygons.dat";
+  // dfnWorks' domain of size 20 is centred on the origin.
+  const std::string mesh = "mesh --box -10,-10,-10,10,10,10 --cells 4,4,4 --tol-dist 0.5 --tol-angle 0.1 --fractures ";
+  const std::string out = (d / "user_polygons.exo").string();
+  fs::remove(out);
+  const Run r = run(mesh + dat + " -o " + out);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("9 fractures (9 meshed, 0 partial, 0 dropped)"));
+  const Run c = run("check " + out + " --fractures " + dat + " --tol-dist 0.5 --tol-angle 0.1");
+  INFO(c.out);
+  CHECK(c.code == 0);
+  CHECK_THAT(c.out, Catch::Contains("two-scale check: ok"));
+  // Another extension: refused unless the format is named.
+  const fs::path txt = d / "polygons.txt";
+  fs::copy_file(dat, txt, fs::copy_options::overwrite_existing);
+  const std::string out2 = (d / "named.msh").string();
+  fs::remove(out2);
+  const Run bad = run(mesh + txt.string() + " -o " + out2);
+  CHECK(bad.code == 1);
+  CHECK_THAT(bad.out, Catch::Contains("unknown fracture list format \".txt\""));
+  CHECK_FALSE(fs::exists(out2));
+  const Run named = run(mesh + txt.string() + " --fracture-format dfnworks -o " + out2);
+  INFO(named.out);
+  CHECK(named.code == 0);
+  CHECK_THAT(named.out, Catch::Contains("9 fractures (9 meshed"));
+  const Run checked = run("check " + out2 + " --fractures " + txt.string() + " --fracture-format dfnworks --tol-dist 0.5 --tol-angle 0.1");
+  INFO(checked.out);
+  CHECK(checked.code == 0);
+  // A dfnWorks error names the file and the line.
+  const fs::path broken = d / "broken.dat";
+  write_file(broken, "nPolygons: 1\n3 {0, 0, 0} {1, 0} {0, 1, 0}\n");
+  const Run e = run(mesh + broken.string() + " -o " + (d / "broken.msh").string());
+  CHECK(e.code == 1);
+  CHECK_THAT(e.out, Catch::Contains(broken.string() + ":2: fracture 1, vertex 2: expected ','"));
+  CHECK_THAT(run("mesh --help").out, Catch::Contains("--fracture-format") && Catch::Contains("dfnworks"));
+}

@@ -838,7 +838,7 @@ TEST_CASE("bad input: CSV fields and files") {
   const auto e = parse_error_of([] { read_fractures("list.txt"); });
   REQUIRE(e);
   CHECK(std::string(e->what()) ==
-        "list.txt: unknown fracture list format \".txt\" (expected .json, .csv or .geo)");
+        "list.txt: unknown fracture list format \".txt\" (expected .json, .csv, .geo or .dat for dfnWorks polygons; or name the format)");
   CHECK_THROWS_AS(read_fractures(scratch("does_not_exist.csv")), FileError);
   CHECK_THROWS_AS(read_dfn_config(scratch("does_not_exist.json")), FileError);
 }

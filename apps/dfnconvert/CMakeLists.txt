@@ -1,7 +1,8 @@
 # dfnconvert: mesh, convert, check. Licence: AGPL-3.0-or-later, because it links the mesher
 # (which links TetGen, AGPL-3.0, and CGAL's 2D triangulations, GPL-3.0); see LICENSES.md.
 find_package(CLI11 REQUIRED)
-add_executable(dfnconvert dfnconvert.cpp common.cpp convert_command.cpp check_command.cpp mesh_command.cpp)
+add_executable(dfnconvert dfnconvert.cpp common.cpp convert_command.cpp check_command.cpp mesh_command.cpp
+                          fracture_format.cpp)
 target_link_libraries(dfnconvert PRIVATE dfnkit::converters dfnkit::mesher CLI11::CLI11)
 target_compile_definitions(dfnconvert PRIVATE DFNKIT_VERSION="${PROJECT_VERSION}")
 target_compile_options(dfnconvert PRIVATE -Wall -Wextra)

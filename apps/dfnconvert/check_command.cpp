@@ -19,9 +19,10 @@ CLI::App* add_check_command(CLI::App& app, CheckCommandLine& cli) {
   check->add_option("MESH", cli.mesh, "Mesh to check (any readable format)")->required()->check(CLI::ExistingFile);
   auto* fractures_opt =
       check->add_option("--fractures", cli.fractures,
-                        "Fracture list the mesh was made from (.json thesis configuration or list, .csv, .geo): "
+                        "Fracture list the mesh was made from (.json thesis configuration or list, .csv, .geo, .dat of dfnWorks): "
                         "every fracture needs a surface group whose vertices lie within --tol-dist of its plane")
           ->check(CLI::ExistingFile);
+  add_fracture_format_option(*check, cli.fracture_format);
   check->add_option("--coarse", cli.coarse, "Coarse mesh the fine mesh refines: coarse ids, volumes, containment, boundary")
       ->check(CLI::ExistingFile);
   check->add_option("--tol-angle", cli.tol_angle,
@@ -61,10 +62,12 @@ namespace {
 // TolAngle, which go to `o` (`tol_source` then names the file); its "Mesh" need not exist.
 dfn::io::FractureList read_check_fractures(const CheckCommandLine& cli, dfn::io::TwoScaleCheckOptions& o,
                                            std::string& tol_source) {
-  if (dfn::io::fracture_format_from_path(cli.fractures) != dfn::io::FractureFormat::Json) {
+  const auto format = cli.fracture_format.empty() ? dfn::io::fracture_format_from_path(cli.fractures)
+                                                  : dfn::io::parse_fracture_format(cli.fracture_format);
+  if (format != dfn::io::FractureFormat::Json) {
     dfn::io::FractureReadOptions fo;
     fo.renumber_duplicate_indices = cli.renumber;
-    return dfn::io::read_fractures(cli.fractures, fo);
+    return read_fracture_option(cli.fractures, cli.fracture_format, fo);
   }
   dfn::io::DfnConfigOptions co;
   co.require_mesh_file = false;

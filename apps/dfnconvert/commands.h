@@ -24,16 +24,24 @@ int run_convert(const ConvertCommandLine& cli);
 // --- check --------------------------------------------------------------------------------
 struct CheckCommandLine {
   std::string mesh, fractures, coarse, names = "dfnkit", limit;
+  std::string fracture_format;           ///< --fracture-format; empty: by extension
   double tol_dist = -1, tol_angle = -1;  ///< -1: not given
   double min_gamma = -1;                 ///< -1: not given
   bool two_scale = false, renumber = false;
 };
 CLI::App* add_check_command(CLI::App& app, CheckCommandLine& cli);
+/// --fracture-format (json, csv, geo, dfnworks): the fracture list's format whatever its
+/// extension (`--format` names the output mesh's). Shared by mesh and check.
+void add_fracture_format_option(CLI::App& command, std::string& format);
+/// Reads --fractures in --fracture-format, else by its extension.
+dfn::io::FractureList read_fracture_option(const std::string& path, const std::string& format,
+                                           const dfn::io::FractureReadOptions& options);
 int run_check(const CheckCommandLine& cli);
 
 // --- mesh ---------------------------------------------------------------------------------
 struct MeshCommandLine {
   std::string config, coarse, box, cells, cell_type = "hex", fractures, out, limit, names = "dfnkit", stats, format;
+  std::string fracture_format;                              ///< --fracture-format; empty: by extension
   double tol_dist = -1, tol_angle = -1, min_dihedral = -1;  ///< -1: not given
   int pre_refine = -1;                                      ///< -1: not given
   bool binary = false, quality = false, renumber = false, allow_empty = false;

@@ -32,8 +32,9 @@ CLI::App* add_mesh_command(CLI::App& app, MeshCommandLine& cli) {
       ->check(CLI::IsMember({"hex", "tet", "prism", "pyramid"}))
       ->capture_default_str()
       ->needs(box_opt);
-  mesh->add_option("--fractures", cli.fractures, "Fracture list (.json, .csv, .geo); overrides the config's")
+  mesh->add_option("--fractures", cli.fractures, "Fracture list (.json, .csv, .geo, .dat of dfnWorks); overrides the config's")
       ->check(CLI::ExistingFile);
+  add_fracture_format_option(*mesh, cli.fracture_format);
   mesh->add_option("--limit", cli.limit, "Limit of every fracture: recovered, extended or truncated (default: CSV and .geo recovered; "
                    "JSON a fracture's Limit, else truncated)")
       ->check(CLI::IsMember({"recovered", "extended", "truncated"}));
@@ -161,7 +162,7 @@ dfn::io::FractureList fracture_list(const MeshCommandLine& cli, const std::optio
   dfn::io::FractureList fractures;
   dfn::io::FractureReadOptions fro;
   fro.renumber_duplicate_indices = cli.renumber;
-  if (!cli.fractures.empty()) fractures = dfn::io::read_fractures(cli.fractures, fro);
+  if (!cli.fractures.empty()) fractures = read_fracture_option(cli.fractures, cli.fracture_format, fro);
   else if (cfg) fractures = cfg->fractures;
   else throw CLI::ValidationError("mesh", "no fractures: give CONFIG or --fractures");
   if (!cli.limit.empty()) {

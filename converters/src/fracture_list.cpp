@@ -1,6 +1,6 @@
 // Fracture lists: what the readers share (fracture_common.h: messages, corner cleaning and
 // validation, unique indices), and the choice of reader by file extension. The readers are
-// fracture_csv.cpp, fracture_json.cpp and fracture_geo.cpp.
+// fracture_csv.cpp, fracture_json.cpp, fracture_geo.cpp and fracture_dfnworks.cpp.
 
 #include "dfnkit/io/fracture_list.h"
 
@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "dfnkit/io/fracture_csv.h"
+#include "dfnkit/io/fracture_dfnworks.h"
 #include "dfnkit/io/fracture_geo.h"
 #include "dfnkit/io/fracture_json.h"
 #include "dfnkit/io/parse_error.h"
@@ -240,11 +241,28 @@ FractureLimit FractureReadOptions::limit_for(FractureFormat format) const {
   return default_limit.value_or(dfn::io::default_limit(format));
 }
 
+const char* to_string(FractureFormat format) {
+  switch (format) {
+    case FractureFormat::Json: return "json";
+    case FractureFormat::Csv: return "csv";
+    case FractureFormat::Geo: return "geo";
+    case FractureFormat::Dfnworks: return "dfnworks";
+  }
+  return "?";
+}
+
+std::optional<FractureFormat> parse_fracture_format(std::string_view name) {
+  for (FractureFormat f : {FractureFormat::Json, FractureFormat::Csv, FractureFormat::Geo, FractureFormat::Dfnworks})
+    if (name == to_string(f)) return f;
+  return std::nullopt;
+}
+
 std::optional<FractureFormat> fracture_format_from_path(const std::string& path) {
   const std::string ext = lower(std::filesystem::path(path).extension().string());
   if (ext == ".json" || ext == ".jsonc") return FractureFormat::Json;
   if (ext == ".csv") return FractureFormat::Csv;
   if (ext == ".geo") return FractureFormat::Geo;
+  if (ext == ".dat") return FractureFormat::Dfnworks;
   return std::nullopt;
 }
 
@@ -261,6 +279,9 @@ FractureList parse_fractures(std::string_view text, FractureFormat format, const
     case FractureFormat::Geo:
       list = parse_fractures_geo(text, file, options);
       break;
+    case FractureFormat::Dfnworks:
+      list = parse_fractures_dfnworks(text, file, options);
+      break;
   }
   if (options.renumber_duplicate_indices) renumber_duplicates(list);
   return list;
@@ -272,8 +293,12 @@ FractureList read_fractures(const std::string& path, const FractureReadOptions& 
     throw ParseError(path, 0,
                      "unknown fracture list format " +
                          quote_text(std::filesystem::path(path).extension().string()) +
-                         " (expected .json, .csv or .geo)");
-  return parse_fractures(read_whole_file(path, "fracture file").view(), *format, path, options);
+                         " (expected .json, .csv, .geo or .dat for dfnWorks polygons; or name the format)");
+  return read_fractures(path, *format, options);
+}
+
+FractureList read_fractures(const std::string& path, FractureFormat format, const FractureReadOptions& options) {
+  return parse_fractures(read_whole_file(path, "fracture file").view(), format, path, options);
 }
 
 }  // namespace dfn::io

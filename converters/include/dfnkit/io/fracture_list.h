@@ -1,7 +1,8 @@
 #pragma once
 /// \file fracture_list.h
 /// Fracture lists as files give them: the thesis' JSON (fracture_json.h), PorePy's CSV
-/// (fracture_csv.h) and Gmsh .geo (fracture_geo.h). Every reader returns the same
+/// (fracture_csv.h), Gmsh .geo (fracture_geo.h) and dfnWorks' polygon files
+/// (fracture_dfnworks.h). Every reader returns the same
 /// FractureList, and every fracture in it has been through the kernel's polygon validation
 /// (dfn::kernel::FracturePolygon) after its exactly collinear and repeated corners were
 /// removed. Bad input throws ParseError: "FILE:LINE: fracture N: what is wrong (value)".
@@ -26,11 +27,16 @@ using dfn::parse_fracture_limit;
 using dfn::Point3;
 using dfn::to_string;
 
-/// The three formats, chosen by file extension.
-enum class FractureFormat { Json, Csv, Geo };
+/// The formats, chosen by file extension (or by name: parse_fracture_format).
+enum class FractureFormat { Json, Csv, Geo, Dfnworks };
 
-/// The limit a fracture of `format` gets when its file gives none: recovered for CSV and
-/// .geo (the polygon as PorePy and Gmsh users mean it: its edges are recovered in the mesh),
+/// "json", "csv", "geo" or "dfnworks".
+const char* to_string(FractureFormat format);
+/// The format named exactly as to_string gives it, else nullopt.
+std::optional<FractureFormat> parse_fracture_format(std::string_view name);
+
+/// The limit a fracture of `format` gets when its file gives none: recovered for CSV, .geo
+/// and dfnWorks (the polygon as PorePy and Gmsh users mean it: its edges are recovered in the mesh),
 /// truncated for the thesis' JSON (the original tool's default; a fracture's "Limit" wins).
 FractureLimit default_limit(FractureFormat format);
 
@@ -62,7 +68,8 @@ struct FractureReadOptions {
   bool renumber_duplicate_indices = false;
 };
 
-/// The format of a path by its extension (.json, .csv, .geo; case-insensitive), or nullopt.
+/// The format of a path by its extension (.json, .csv, .geo, .dat for dfnWorks;
+/// case-insensitive), or nullopt.
 std::optional<FractureFormat> fracture_format_from_path(const std::string& path);
 
 /// Reads a fracture list, choosing the reader by extension. A .json file may be a thesis
@@ -70,6 +77,8 @@ std::optional<FractureFormat> fracture_format_from_path(const std::string& path)
 /// {"domain": {"min", "max"}, "fractures": [{"id", "points"}]}.
 /// Throws FileError when the file cannot be read, ParseError on bad content.
 FractureList read_fractures(const std::string& path, const FractureReadOptions& options = {});
+/// Reads a fracture list in `format`, whatever the extension.
+FractureList read_fractures(const std::string& path, FractureFormat format, const FractureReadOptions& options = {});
 
 /// Parses fracture-list text already in memory; `file` names it in messages.
 FractureList parse_fractures(std::string_view text, FractureFormat format, const std::string& file,
