@@ -202,31 +202,46 @@ std::vector<Block> make_blocks(const Mesh& m) {
   return blocks;
 }
 
-// Side sets or node sets with their names (the groups' names: ss_names, ns_names).
-void write_sets(const ExodusFile& f, ex_entity_type type, const std::vector<detail::ExodusSet>& sets) {
+// Defines side sets or node sets, all in one definition pass (ex_put_set_param would
+// reopen the definitions once per set, and classic netCDF then moves all data written so far).
+void define_sets(const ExodusFile& f, ex_entity_type type, const std::vector<detail::ExodusSet>& sets) {
+  if (sets.empty()) return;
+  std::vector<ex_set> defs;
+  defs.reserve(sets.size());
+  for (const detail::ExodusSet& s : sets)
+    defs.push_back({s.id, type, std::int64_t(s.entries.size()), 0, nullptr, nullptr, nullptr});
+  f.check(ex_put_sets(f.id(), defs.size(), defs.data()), "ex_put_sets");
+}
+
+// The sets' entries and names (the groups' names: ss_names, ns_names).
+void write_set_data(const ExodusFile& f, ex_entity_type type, const std::vector<detail::ExodusSet>& sets) {
   if (sets.empty()) return;
   const int id = f.id();
-  for (const detail::ExodusSet& s : sets) {
-    f.check(ex_put_set_param(id, type, s.id, std::int64_t(s.entries.size()), 0), "ex_put_set_param");
+  for (const detail::ExodusSet& s : sets)
     f.check(ex_put_set(id, type, s.id, s.entries.data(), s.sides.empty() ? nullptr : s.sides.data()), "ex_put_set");
-  }
   std::vector<const char*> names;
   for (const detail::ExodusSet& s : sets) names.push_back(s.name.c_str());
   f.check(ex_put_names(id, type, const_cast<char**>(names.data())), "ex_put_names (sets)");
 }
 
 // The element variables coarse_id, physical and dim, and entity when any is nonzero, at one
-// time step (t = 0).
-void write_variables(const ExodusFile& f, const Mesh& m, const std::vector<Block>& blocks) {
+// time step (t = 0): their definitions, then their values.
+int variable_count(const Mesh& m) {
+  return std::any_of(m.cell_entity.begin(), m.cell_entity.end(), [](int e) { return e != 0; }) ? 4 : 3;
+}
+
+void define_variables(const ExodusFile& f, const Mesh& m, const std::vector<Block>& blocks) {
   if (blocks.empty()) return;
-  const int id = f.id();
-  const bool with_entity = std::any_of(m.cell_entity.begin(), m.cell_entity.end(), [](int e) { return e != 0; });
-  const int nvars = with_entity ? 4 : 3;
+  const int id = f.id(), nvars = variable_count(m);
   const char* vars[4] = {"coarse_id", "physical", "dim", "entity"};
-  f.check(ex_put_variable_param(id, EX_ELEM_BLOCK, nvars), "ex_put_variable_param");
-  f.check(ex_put_variable_names(id, EX_ELEM_BLOCK, nvars, const_cast<char**>(vars)), "ex_put_variable_names");
   std::vector<int> truth(blocks.size() * std::size_t(nvars), 1);
-  f.check(ex_put_truth_table(id, EX_ELEM_BLOCK, int(blocks.size()), nvars, truth.data()), "ex_put_truth_table");
+  f.check(ex_put_all_var_param(id, 0, 0, nvars, truth.data(), 0, nullptr, 0, nullptr), "ex_put_all_var_param");
+  f.check(ex_put_variable_names(id, EX_ELEM_BLOCK, nvars, const_cast<char**>(vars)), "ex_put_variable_names");
+}
+
+void write_variable_values(const ExodusFile& f, const Mesh& m, const std::vector<Block>& blocks) {
+  if (blocks.empty()) return;
+  const int id = f.id(), nvars = variable_count(m);
   const double time = 0.0;
   f.check(ex_put_time(id, 1, &time), "ex_put_time");
   std::vector<double> v;
@@ -285,6 +300,44 @@ void write_exodus_to(const Mesh& m, const std::string& target, const std::string
                       std::int64_t(sets.node_sets.size()), std::int64_t(sets.side_sets.size())),
           "ex_put_init");
 
+  // Everything that (re)opens netCDF's definitions comes first, while the file holds no bulk
+  // data, in as few calls as the library allows: a classic file moves all the data defined so
+  // far whenever its header grows (one call per block or per set made a 1.5 M tetrahedra
+  // file take 30 s).
+  std::vector<std::int64_t> order;  // Exodus numbers elements block after block; so do the maps
+  order.reserve(c);
+  for (const Block& b : blocks)
+    for (std::size_t cell : b.cells) order.push_back(std::int64_t(cell));
+  bool reordered = false;
+  for (std::size_t k = 0; k < c && !reordered; ++k) reordered = order[k] != std::int64_t(k);
+  if (!blocks.empty()) {
+    const char* prop[1] = {"PHYSICAL"};
+    f.check(ex_put_prop_names(id, EX_ELEM_BLOCK, 1, const_cast<char**>(prop)), "ex_put_prop_names");
+  }
+  if (reordered) f.check(ex_put_map_param(id, 0, 1), "ex_put_map_param");
+  define_sets(f, EX_SIDE_SET, sets.side_sets);
+  define_sets(f, EX_NODE_SET, sets.node_sets);
+  if (!blocks.empty()) {
+    std::vector<std::int64_t> ids, counts, npes, attrs(blocks.size(), 0);
+    std::vector<char*> types;
+    for (const Block& b : blocks) {
+      ids.push_back(b.id);
+      counts.push_back(std::int64_t(b.cells.size()));
+      npes.push_back(cell_node_count(b.type));
+      types.push_back(const_cast<char*>(exodus_type(b.type)));
+    }
+    f.check(ex_put_concat_elem_block(id, ids.data(), types.data(), counts.data(), npes.data(), attrs.data(), 0),
+            "ex_put_concat_elem_block");
+  }
+  define_variables(f, m, blocks);
+  // The id maps define their variables as they write them: the last definitions.
+  if (!m.node_tags.empty()) f.check(ex_put_id_map(id, EX_NODE_MAP, m.node_tags.data()), "ex_put_id_map (nodes)");
+  if (!m.cell_tags.empty()) {
+    std::vector<std::int64_t> ids(c);
+    for (std::size_t k = 0; k < c; ++k) ids[k] = m.cell_tags[std::size_t(order[k])];
+    f.check(ex_put_id_map(id, EX_ELEM_MAP, ids.data()), "ex_put_id_map (elements)");
+  }
+
   {
     std::vector<double> x(n), y(n), z(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -296,57 +349,33 @@ void write_exodus_to(const Mesh& m, const std::string& target, const std::string
     const char* names[3] = {"x", "y", "z"};
     f.check(ex_put_coord_names(id, const_cast<char**>(names)), "ex_put_coord_names");
   }
-
-  for (const Block& b : blocks) {
-    const int npe = cell_node_count(b.type);
-    f.check(ex_put_block(id, EX_ELEM_BLOCK, b.id, exodus_type(b.type), std::int64_t(b.cells.size()), npe, 0, 0, 0),
-            "ex_put_block");
-  }
-  for (const Block& b : blocks) {
-    const std::size_t npe = std::size_t(cell_node_count(b.type));
-    std::vector<std::int64_t> conn;
-    conn.reserve(b.cells.size() * npe);
-    for (std::size_t cell : b.cells) {
-      const std::int64_t* p = m.cell(cell);
-      for (std::size_t k = 0; k < npe; ++k) conn.push_back(p[k] + 1);
-    }
-    f.check(ex_put_conn(id, EX_ELEM_BLOCK, b.id, conn.data(), nullptr, nullptr), "ex_put_conn");
-  }
   {
+    std::vector<std::int64_t> conn;
+    for (const Block& b : blocks) {
+      const std::size_t npe = std::size_t(cell_node_count(b.type));
+      conn.clear();
+      conn.reserve(b.cells.size() * npe);
+      for (std::size_t cell : b.cells) {
+        const std::int64_t* p = m.cell(cell);
+        for (std::size_t k = 0; k < npe; ++k) conn.push_back(p[k] + 1);
+      }
+      f.check(ex_put_conn(id, EX_ELEM_BLOCK, b.id, conn.data(), nullptr, nullptr), "ex_put_conn");
+    }
+  }
+  if (!blocks.empty()) {
     std::vector<const char*> names;
     for (const Block& b : blocks) names.push_back(b.name.c_str());
-    if (!blocks.empty()) f.check(ex_put_names(id, EX_ELEM_BLOCK, const_cast<char**>(names.data())), "ex_put_names");
-    if (!blocks.empty()) {
-      const char* prop[1] = {"PHYSICAL"};
-      f.check(ex_put_prop_names(id, EX_ELEM_BLOCK, 1, const_cast<char**>(prop)), "ex_put_prop_names");
-      for (const Block& b : blocks) f.check(ex_put_prop(id, EX_ELEM_BLOCK, b.id, "PHYSICAL", b.physical), "ex_put_prop");
-    }
+    f.check(ex_put_names(id, EX_ELEM_BLOCK, const_cast<char**>(names.data())), "ex_put_names");
+    for (const Block& b : blocks) f.check(ex_put_prop(id, EX_ELEM_BLOCK, b.id, "PHYSICAL", b.physical), "ex_put_prop");
   }
-
-  write_sets(f, EX_SIDE_SET, sets.side_sets);
-  write_sets(f, EX_NODE_SET, sets.node_sets);
-
-  if (!m.node_tags.empty()) f.check(ex_put_id_map(id, EX_NODE_MAP, m.node_tags.data()), "ex_put_id_map (nodes)");
-  // Exodus numbers elements block after block; both maps are in that order.
-  std::vector<std::int64_t> order;
-  order.reserve(c);
-  for (const Block& b : blocks)
-    for (std::size_t cell : b.cells) order.push_back(std::int64_t(cell));
-  if (!m.cell_tags.empty()) {
-    std::vector<std::int64_t> ids(c);
-    for (std::size_t k = 0; k < c; ++k) ids[k] = m.cell_tags[std::size_t(order[k])];
-    f.check(ex_put_id_map(id, EX_ELEM_MAP, ids.data()), "ex_put_id_map (elements)");
-  }
-  bool reordered = false;
-  for (std::size_t k = 0; k < c && !reordered; ++k) reordered = order[k] != std::int64_t(k);
+  write_set_data(f, EX_SIDE_SET, sets.side_sets);
+  write_set_data(f, EX_NODE_SET, sets.node_sets);
   if (reordered) {
     for (std::int64_t& o : order) ++o;
-    f.check(ex_put_map_param(id, 0, 1), "ex_put_map_param");
     f.check(ex_put_num_map(id, EX_ELEM_MAP, 1, order.data()), "ex_put_num_map");
     f.check(ex_put_name(id, EX_ELEM_MAP, 1, kOrderMapName), "ex_put_name (element map)");
   }
-
-  write_variables(f, m, blocks);
+  write_variable_values(f, m, blocks);
   f.close();
 }
 

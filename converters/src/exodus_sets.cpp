@@ -65,7 +65,7 @@ class FaceTable {
   std::int64_t insert(const FaceKey& k) {
     std::size_t h = slot_of(k);
     while (slots_[h] >= 0) {  // bounded: the table is at most half full
-      if (keys_[std::size_t(slots_[h])] == k) return slots_[h];
+      if (same(keys_[std::size_t(slots_[h])], k)) return slots_[h];
       h = (h + 1) & (slots_.size() - 1);
     }
     slots_[h] = std::int64_t(keys_.size());
@@ -76,13 +76,17 @@ class FaceTable {
   std::int64_t find(const FaceKey& k) const {
     std::size_t h = slot_of(k);
     while (slots_[h] >= 0) {
-      if (keys_[std::size_t(slots_[h])] == k) return slots_[h];
+      if (same(keys_[std::size_t(slots_[h])], k)) return slots_[h];
       h = (h + 1) & (slots_.size() - 1);
     }
     return -1;
   }
 
  private:
+  // (std::array's == calls memcmp here, a tenth of the writer's time on large meshes.)
+  static bool same(const FaceKey& a, const FaceKey& b) {
+    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2] && a[3] == b[3];
+  }
   std::size_t slot_of(const FaceKey& k) const {
     std::uint64_t h = 0x243F6A8885A308D3ull;
     for (std::int64_t v : k) h = (h ^ std::uint64_t(v)) * 0x9E3779B97F4A7C15ull;
@@ -104,7 +108,7 @@ struct SetGroup {
 // A group the reader takes back from its block, so that its sets name a group it knows.
 bool takes_sets(const PhysicalGroup& g) {
   const std::size_t end = g.name.find_last_not_of(' ');
-  return g.dim <= 2 && g.tag != 0 && end != std::string::npos && g.name != default_block_name(g.dim, g.tag) &&
+  return g.dim <= 2 && g.tag != 0 && end != std::string::npos &&
          g.name.substr(0, end + 1) != default_block_name(g.dim, g.tag);
 }
 
@@ -245,11 +249,6 @@ std::span<const std::uint8_t> exodus_side_corners(CellType t, int side) {
   const SideTable* s = side_table(t);
   if (!s || side < 1 || side > s->count) return {};
   return {s->corners[side - 1], s->size[side - 1]};
-}
-
-int exodus_side_count(CellType t) {
-  const SideTable* s = side_table(t);
-  return s ? s->count : 0;
 }
 
 ExodusSets make_exodus_sets(const Mesh& m, const std::vector<std::int64_t>& element_number) {

@@ -40,7 +40,5 @@ std::string default_block_name(int dim, int tag);
 /// Exodus' side numbering: the local corners (0-based, in Exodus' order) of side `side`
 /// (1-based) of a volume cell type, empty for a side it does not have or another type.
 std::span<const std::uint8_t> exodus_side_corners(CellType t, int side);
-/// Number of sides of a volume cell type in Exodus (0 for other types).
-int exodus_side_count(CellType t);
 
 }  // namespace dfn::io::detail

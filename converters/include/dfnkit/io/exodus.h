@@ -12,12 +12,27 @@
 ///   property PHYSICAL = its physical tag (0 = none).
 /// - element types TETRA, HEX8, WEDGE, PYRAMID, TRI3, QUAD4, BAR2, SPHERE (node orders of
 ///   Exodus and Gmsh agree for first-order cells, so no permutation is needed);
+/// - side sets (ss_names = the group names), when the mesh has volume cells: one per named
+///   2D group whose every face is a side of one or two volume cells (domain boundary groups,
+///   fractures, the coarse skeleton), as (element, side) pairs in Exodus' side numbering.
+///   An interior face lists one cell: the one on the side its normal points to once oriented
+///   along +the group's dominant axis (exact predicates; docs/formats.md);
+/// - node sets (ns_names): one per named group of dimension 0 or 1 and per fracture surface
+///   (dfnkit/mesh/group_names.h, either scheme), the group's nodes ascending. A side set and a
+///   node set of one group share an id; different groups never do;
+///   (named group here: a name that is not only spaces nor the block's default name, and a
+///   nonzero tag: the groups reading takes back from the blocks);
 /// - element variables at one time step (t = 0): `coarse_id` (Mesh::cell_coarse_id, -1 when
-///   unknown) always, `entity` (Mesh::cell_entity) when any entity is nonzero;
+///   unknown), `physical` (the physical tag) and `dim` (the cell's dimension) always,
+///   `entity` (Mesh::cell_entity) when any entity is nonzero;
 /// - node and element id maps (node_num_map, elem_num_map) when the mesh has node or cell tags;
 /// - an element map named "dfnkit_cell_order" (cell index + 1 of each element in block order)
 ///   when blocking changed the cell order, so that reading restores it.
 /// 64-bit integers are stored (netCDF-4 file) only when a tag or count needs them.
+///
+/// Reading skips the side sets and node sets that repeat a group of the blocks (dfnkit's
+/// own) and turns the others into groups with fresh tags: a side set's sides into triangles
+/// or quadrangles, a node set's nodes into point cells (docs/formats.md).
 ///
 /// Reading takes blocks of the types above by their usual names (TETRA/TET, HEX, WEDGE,
 /// PYRAMID/PYRA, TRI/TRIANGLE/TRISHELL, QUAD/SHELL, BAR/BEAM/TRUSS/EDGE, SPHERE/CIRCLE/POINT,
