@@ -371,3 +371,33 @@ TEST_CASE("reader: a side set naming a side or an element the file lacks is a Pa
     }
   }
 }
+
+TEST_CASE("reader: a foreign set named like a default block name keeps its group through a round trip") {
+  const std::string path = scratch("foreign_default_name.exo");
+  {
+    int cpu = 8, io = 8;
+    const int exo = ex_create(path.c_str(), EX_CLOBBER | EX_ALL_INT64_API, &cpu, &io);
+    REQUIRE(exo >= 0);
+    REQUIRE(ex_put_init(exo, "foreign", 3, 8, 1, 1, 0, 1) == 0);
+    const double x[8] = {0, 1, 1, 0, 0, 1, 1, 0}, y[8] = {0, 0, 1, 1, 0, 0, 1, 1}, z[8] = {0, 0, 0, 0, 1, 1, 1, 1};
+    REQUIRE(ex_put_coord(exo, x, y, z) == 0);
+    REQUIRE(ex_put_block(exo, EX_ELEM_BLOCK, 1, "HEX8", 1, 8, 0, 0, 0) == 0);
+    const i64 conn[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+    REQUIRE(ex_put_conn(exo, EX_ELEM_BLOCK, 1, conn, nullptr, nullptr) == 0);
+    const i64 elem[1] = {1}, side[1] = {6};
+    REQUIRE(ex_put_set_param(exo, EX_SIDE_SET, 3, 1, 0) == 0);
+    REQUIRE(ex_put_set(exo, EX_SIDE_SET, 3, elem, side) == 0);
+    const char* ss_names[1] = {"block_2_1"};  // the first fresh 2D tag is 1
+    REQUIRE(ex_put_names(exo, EX_SIDE_SET, const_cast<char**>(ss_names)) == 0);
+    REQUIRE(ex_close(exo) == 0);
+  }
+  const Mesh m = read_exodus(path);
+  REQUIRE(m.cell_count() == 2);
+  const std::string again = scratch("foreign_default_name_again.exo");
+  write_exodus(m, again);
+  const Mesh back = read_exodus(again);
+  CHECK(back == m);
+  bool found = false;
+  for (const PhysicalGroup& g : back.physical_groups) found = found || (g.dim == 2 && g.name == "block_2_1" && g.tag != 1);
+  CHECK(found);
+}

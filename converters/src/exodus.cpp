@@ -910,7 +910,11 @@ class ExodusReader {
       const int d = cell_dimension(mesh.cell_types[c]);
       max_tag[d] = std::max(max_tag[d], mesh.cell_physical[c]);
     }
-    for (PhysicalGroup& g : sets.groups) g.tag = ++max_tag[g.dim];
+    for (PhysicalGroup& g : sets.groups) {
+      g.tag = ++max_tag[g.dim];
+      // A set named "block_<dim>_<tag>" of its own tag would not come back as a group.
+      if (g.name == default_block_name(g.dim, g.tag)) g.tag = ++max_tag[g.dim];
+    }
     std::int64_t next_tag = 0;
     for (std::int64_t t : mesh.cell_tags) next_tag = std::max(next_tag, t);
     for (std::size_t k = 0; k < sets.types.size(); ++k) {
