@@ -13,7 +13,9 @@ add_library(dfnkit_converters STATIC
   src/box.cpp
   src/exodus.cpp
   src/fracture_cleanup.cpp
+  src/exodus_sets.cpp
   src/fracture_csv.cpp
+  src/fracture_dfnworks.cpp
   src/fracture_geo.cpp
   src/fracture_json.cpp
   src/fracture_list.cpp

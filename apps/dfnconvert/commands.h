@@ -26,6 +26,7 @@ int run_convert(const ConvertCommandLine& cli);
 // --- check --------------------------------------------------------------------------------
 struct CheckCommandLine {
   std::string mesh, fractures, coarse, names = "dfnkit", limit;
+  std::string fracture_format;           ///< --fracture-format; empty: by extension
   double tol_dist = -1, tol_angle = -1;  ///< -1: not given
   double min_gamma = -1;                 ///< -1: not given
   bool two_scale = false, renumber = false;
@@ -33,6 +34,12 @@ struct CheckCommandLine {
   bool project_to_plane = false;    ///< --project-to-plane (as mesh's)
 };
 CLI::App* add_check_command(CLI::App& app, CheckCommandLine& cli);
+/// --fracture-format (json, csv, geo, dfnworks): the fracture list's format whatever its
+/// extension (`--format` names the output mesh's). Shared by mesh and check.
+void add_fracture_format_option(CLI::App& command, std::string& format);
+/// Reads --fractures in --fracture-format, else by its extension.
+dfn::io::FractureList read_fracture_option(const std::string& path, const std::string& format,
+                                           const dfn::io::FractureReadOptions& options);
 int run_check(const CheckCommandLine& cli);
 
 // --- info (info_command.cpp) -----------------------------------------------------------------
@@ -48,6 +55,7 @@ struct MeshCommandLine {
   std::string max_memory;  ///< --max-memory; empty: the available memory
   double planarity_tol = -1;                 ///< --planarity-tol; -1: the reader's default
   bool project_to_plane = false, strict = false, allow_no_fractures = false;
+  std::string fracture_format;                              ///< --fracture-format; empty: by extension
   double tol_dist = -1, tol_angle = -1, min_dihedral = -1;  ///< -1: not given
   int pre_refine = -1;                                      ///< -1: not given
   bool binary = false, quality = false, renumber = false, allow_empty = false;

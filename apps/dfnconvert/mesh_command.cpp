@@ -37,8 +37,9 @@ CLI::App* add_mesh_command(CLI::App& app, MeshCommandLine& cli) {
   mesh->add_option("--cell-type", cli.cell_type, "Box cells: hex, tet, prism or pyramid")
       ->check(CLI::IsMember({"hex", "tet", "prism", "pyramid"}))
       ->capture_default_str();
-  mesh->add_option("--fractures", cli.fractures, "Fracture list (.json, .csv, .geo); overrides the config's")
+  mesh->add_option("--fractures", cli.fractures, "Fracture list (.json, .csv, .geo, .dat of dfnWorks); overrides the config's")
       ->check(CLI::ExistingFile);
+  add_fracture_format_option(*mesh, cli.fracture_format);
   mesh->add_option("--limit", cli.limit, "Limit of every fracture: recovered, extended or truncated (default: CSV and .geo recovered; "
                    "JSON a fracture's Limit, else truncated)")
       ->check(CLI::IsMember({"recovered", "extended", "truncated"}));
@@ -251,7 +252,7 @@ CoarseInput coarse_mesh(const MeshCommandLine& cli, const std::optional<dfn::io:
 // empty list is refused unless --allow-no-fractures.
 dfn::io::FractureList fracture_list(const MeshCommandLine& cli, const std::optional<dfn::io::DfnConfig>& cfg) {
   dfn::io::FractureList fractures;
-  if (!cli.fractures.empty()) fractures = dfn::io::read_fractures(cli.fractures, fracture_read_options(cli));
+  if (!cli.fractures.empty()) fractures = read_fracture_option(cli.fractures, cli.fracture_format, fracture_read_options(cli));
   else if (cfg) fractures = cfg->fractures;
   else throw CLI::ValidationError("mesh", "no fractures: give CONFIG or --fractures");
   if (fractures.fractures.empty() && !cli.allow_no_fractures) {
