@@ -1,4 +1,5 @@
 #include "dfnkit/io/exodus.h"
+#include "dfnkit/io/temporary_files.h"
 
 #include <exodusII.h>
 
@@ -94,17 +95,24 @@ class TemporaryPath {
   explicit TemporaryPath(const std::string& target) {
     std::random_device rd;
     path_ = target + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(rd() % 1000000);
+    handle_ = register_temporary(path_);  // removed on SIGINT/SIGTERM too (temporary_files.h)
   }
   ~TemporaryPath() {
     if (!released_) std::remove(path_.c_str());
+    unregister_temporary(handle_);
   }
   TemporaryPath(const TemporaryPath&) = delete;
   TemporaryPath& operator=(const TemporaryPath&) = delete;
   const std::string& path() const { return path_; }
-  void release() { released_ = true; }
+  void release() {
+    released_ = true;
+    unregister_temporary(handle_);
+    handle_ = -1;
+  }
 
  private:
   std::string path_;
+  int handle_ = -1;
   bool released_ = false;
 };
 
