@@ -1,8 +1,6 @@
 // The dfnconvert command line, run as a user would: exit codes, messages, no partial output.
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -14,25 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "support/run_dfnconvert.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-  int code;
-  std::string out;  // stdout and stderr together
-};
-
-Run run(const std::string& args) {
-  const std::string cmd = std::string(DFNCONVERT) + " " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = ::pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using dfn::test_cli::Run;
+using dfn::test_cli::run;
 
 fs::path scratch() {
   fs::path d = fs::path(DFNKIT_TEST_SCRATCH) / "dfnconvert";
@@ -40,9 +27,7 @@ fs::path scratch() {
   return d;
 }
 
-void write_file(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
+using dfn::test_cli::write_file;
 
 // Two hexahedra sharing a face, as Gmsh 2.2 ASCII.
 const char* kTwoHexes =

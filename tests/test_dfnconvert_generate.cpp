@@ -3,8 +3,6 @@
 // two-scale mesh that passes dfnconvert check.
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -12,37 +10,19 @@
 #include <sstream>
 #include <string>
 
+#include "support/run_dfnconvert.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-  int code;
-  std::string out;  // stdout and stderr together
-};
-
-Run run(const std::string& args) {
-  const std::string cmd = std::string(DFNCONVERT) + " " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = ::pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using dfn::test_cli::Run;
+using dfn::test_cli::run;
 
 fs::path scratch() {
   fs::path d = fs::path(DFNKIT_TEST_SCRATCH) / "dfnconvert_generate";
   fs::create_directories(d);
   return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 const std::string kFamily =
@@ -66,9 +46,9 @@ TEST_CASE("generate: the same seed writes the same bytes, another seed others; t
   REQUIRE(run("generate --seed 5 -o " + a + common).code == 0);
   REQUIRE(run("generate --seed 5 -o " + b + common).code == 0);
   REQUIRE(run("generate --seed 6 -o " + c + common).code == 0);
-  CHECK(slurp(a) == slurp(b));
-  CHECK(slurp(a) != slurp(c));
-  CHECK(slurp(a).rfind("0,0,0,2,2,2\n", 0) == 0);  // the domain row
+  CHECK(dfn::test_cli::read_file(a) == dfn::test_cli::read_file(b));
+  CHECK(dfn::test_cli::read_file(a) != dfn::test_cli::read_file(c));
+  CHECK(dfn::test_cli::read_file(a).rfind("0,0,0,2,2,2\n", 0) == 0);  // the domain row
 }
 
 TEST_CASE("generate: the shipped parameter file works and the report says what happened") {
@@ -81,7 +61,7 @@ TEST_CASE("generate: the shipped parameter file works and the report says what h
   REQUIRE(r.code == 0);
   CHECK_THAT(r.out, Catch::Contains("steep set") && Catch::Contains("flat set") && Catch::Contains("intensity reached") &&
                         Catch::Contains("family 2: 3 accepted of 3"));
-  const std::string json = slurp(report);
+  const std::string json = dfn::test_cli::read_file(report);
   CHECK_THAT(json, Catch::Contains("\"p32\"") && Catch::Contains("\"too_close\"") && Catch::Contains("\"complete\": true"));
 }
 
@@ -160,19 +140,19 @@ TEST_CASE("generate: theta/phi, trend/plunge and strike/dip name the poles as df
   // A pole along +z (theta 0), or plunging 90 degrees: horizontal fractures, z constant.
   for (const std::string pole : {"theta=0,phi=0", "trend=0,plunge=90"}) {
     REQUIRE(run("generate --family " + pole + tail).code == 0);
-    CHECK(largest_spread(slurp(out), 2) < 0.01);
-    CHECK(largest_spread(slurp(out), 0) > 0.3);
+    CHECK(largest_spread(dfn::test_cli::read_file(out), 2) < 0.01);
+    CHECK(largest_spread(dfn::test_cli::read_file(out), 0) > 0.3);
   }
   // Vertical planes striking north (strike 0, dip 90), or a pole along x (theta 90, phi 0;
   // trend 90, plunge 0): x constant.
   for (const std::string pole : {"strike=0,dip=90", "theta=90,phi=0", "trend=90,plunge=0"}) {
     REQUIRE(run("generate --family " + pole + tail).code == 0);
-    CHECK(largest_spread(slurp(out), 0) < 0.01);
-    CHECK(largest_spread(slurp(out), 2) > 0.3);
+    CHECK(largest_spread(dfn::test_cli::read_file(out), 0) < 0.01);
+    CHECK(largest_spread(dfn::test_cli::read_file(out), 2) > 0.3);
   }
   // A pole along y (trend 0, plunge 0; theta 90, phi 90): y constant.
   for (const std::string pole : {"trend=0,plunge=0", "theta=90,phi=90", "strike=90,dip=90"}) {
     REQUIRE(run("generate --family " + pole + tail).code == 0);
-    CHECK(largest_spread(slurp(out), 1) < 0.01);
+    CHECK(largest_spread(dfn::test_cli::read_file(out), 1) < 0.01);
   }
 }
