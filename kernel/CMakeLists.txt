@@ -14,6 +14,7 @@ add_library(dfnkit_kernel STATIC
   src/polygon_intersection.cpp
   src/quad_diagonals.cpp
   src/quality.cpp
+  src/plane_distance.cpp
   src/rib_plane.cpp
   src/rolodex.cpp
   src/segment_polygon.cpp

@@ -12,6 +12,7 @@ set(_dfnkit_mesher_sources
   src/intersection_points.cpp
   src/snap_backoff.cpp
   src/face_refinement.cpp
+  src/region_incorporation.cpp
   src/sub_polygons.cpp
   src/fracture_surface.cpp
   src/retry_in_tetrahedra.cpp

@@ -26,7 +26,7 @@ endfunction()
 
 foreach(module orient plane_classifier fracture_polygon point_in_polygon segment_polygon
                rib_plane rolodex quality polygon_intersection segment_triangle point_in_triangle
-               quad_diagonals point_in_cell triangle_pair)
+               quad_diagonals point_in_cell triangle_pair plane_distance)
   dfnkit_add_test(${module})
 endforeach()
 

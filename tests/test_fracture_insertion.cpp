@@ -508,6 +508,35 @@ void require_surface_within(const SkeletonMesh& sk, const Fracture& f, const std
   }
 }
 
+// As require_surface_within, for a convex polygon in any plane: projected along its normal's
+// largest component.
+void require_surface_in_polygon(const SkeletonMesh& sk, const Fracture& f, const std::vector<Point3>& c, double eps) {
+  Point3 n{0, 0, 0};
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const Point3 &a = c[k], &b = c[(k + 1) % c.size()];
+    n = {n.x + (a.y - b.y) * (a.z + b.z), n.y + (a.z - b.z) * (a.x + b.x), n.z + (a.x - b.x) * (a.y + b.y)};
+  }
+  const double ax = std::abs(n.x), ay = std::abs(n.y), az = std::abs(n.z);
+  const int drop = ax >= ay && ax >= az ? 0 : (ay >= az ? 1 : 2);
+  const double sign = n[drop] > 0 ? 1 : -1;
+  const int u = (drop + 1) % 3, v = (drop + 2) % 3;
+  std::vector<Index> leaves;
+  for (Index g : f.surface) sk.youngest_faces(g, leaves);
+  REQUIRE(!leaves.empty());
+  for (Index g : leaves) {
+    const Face& fc = sk.face(g);
+    CHECK(fc.polyhedra[0] != fc.polyhedra[1]);
+    for (int k = 0; k < fc.corner_count(); ++k) {
+      const Point3& p = sk.node(fc.nodes[k]);
+      for (std::size_t j = 0; j < c.size(); ++j) {
+        const Point3 &a = c[j], &b = c[(j + 1) % c.size()];
+        const double cr = (b[u] - a[u]) * (p[v] - a[v]) - (b[v] - a[v]) * (p[u] - a[u]);
+        CHECK(sign * cr / std::hypot(b[u] - a[u], b[v] - a[v]) >= -eps);
+      }
+    }
+  }
+}
+
 Fracture polygon_fracture(int index, std::vector<Point3> c, FractureLimit limit) {
   Fracture f{kernel::FracturePolygon(std::move(c))};
   f.index = index;
@@ -805,5 +834,90 @@ TEST_CASE("a rolled back transaction leaves the skeleton as it was; the same cha
     change(twin);
     require_valid(sk);
     CHECK(image(sk) == image(twin));
+  }
+}
+
+TEST_CASE("a fracture on the box's boundary face is meshed there, whichever way its plane faces") {
+  // On x = 1 every node is on the plane or on one side of it. Counting On as below leaves
+  // no rib to cut for one orientation of the plane; the insertion then counts On as above.
+  const std::vector<Point3> tri{{1, 0.2, 0.2}, {1, 0.8, 0.2}, {1, 0.5, 0.8}};
+  for (auto type : {io::CellType::Hexahedron, io::CellType::Tetrahedron, io::CellType::Prism, io::CellType::Pyramid})
+    for (bool reversed : {false, true})
+      for (auto limit : {FractureLimit::Extended, FractureLimit::Recovered}) {
+        INFO("type " << int(type) << " reversed " << reversed << " limit " << int(limit));
+        SkeletonMesh sk = box_skeleton(type, 2, 2, 2);
+        std::vector<Point3> c = tri;
+        if (reversed) std::reverse(c.begin(), c.end());
+        Fracture f = polygon_fracture(3, c, limit);
+        insert_fracture(sk, f, InsertionOptions{1e-9, 1e-9});
+        require_valid(sk);
+        CHECK(f.warnings.empty());
+        CHECK(total_volume(sk) == Approx(1.0).epsilon(1e-13));
+        if (limit == FractureLimit::Extended) {
+          // The boundary faces it meets (four quadrilaterals, or the triangles of a subdivision).
+          CHECK(surface_area(sk, f) > 0.5);
+          CHECK(surface_area(sk, f) <= 1 + 1e-12);
+        } else {
+          CHECK(surface_area(sk, f) == Approx(0.18).epsilon(1e-10));
+          require_surface_in_polygon(sk, f, c, 1e-12);
+        }
+      }
+}
+
+TEST_CASE("a fracture thin against the tolerances keeps its surface: the snaps that lose it are declined") {
+  // Network 118 of `random_survey 1000 1`: a small pentagon in the plane of the faces
+  // x = -1.1555 of a tetrahedral box, just under its top, crossing no rib. With these
+  // tolerances every sub-polygon of its cut collapsed and the fracture had no surface.
+  io::BoxSpec spec;
+  spec.min = {-1.5404767364869856, -1.0550885615270569, 1.967058674798745};
+  spec.max = {-0.7705392282277412, 0.013085571625240044, 3.209552655736565};
+  spec.cells = {2, 4, 1};
+  spec.type = io::CellType::Tetrahedron;
+  SkeletonMesh sk = SkeletonMesh::from_coarse_mesh(io::generate_box(spec));
+  const std::vector<Point3> pent{{-1.1555079823573635, -0.25732829007965313, 3.131326757928397},
+                                 {-1.1555079823573635, -0.1998488621706174, 3.1422107973151108},
+                                 {-1.1555079823573635, -0.20183478405240207, 3.1745950446246196},
+                                 {-1.1555079823573635, -0.2624157337959605, 3.183681287261536},
+                                 {-1.1555079823573635, -0.29851000963788704, 3.1461542255142767}};
+  Fracture f = polygon_fracture(4, pent, FractureLimit::Recovered);
+  insert_fracture(sk, f, InsertionOptions{0.019662981050758116, 0.11556824003543363});
+  require_valid(sk);
+  CHECK(f.snap_attempts >= 1);
+  CHECK(f.skipped_sub_polygons == 0);
+  CHECK(surface_area(sk, f) == Approx(polygon_area(pent)).epsilon(1e-9));
+  require_surface_in_polygon(sk, f, pent, 1e-12);
+}
+
+TEST_CASE("a coplanar fracture takes the faces an earlier one left in its plane") {
+  // a (recovered) splits cell (0, 0, 0) along a tilted plane; b, extended, lies in the same
+  // plane: its section of the cell is made of a's faces and the faces recovery took off a.
+  // Its points snap to a's nodes, and triangles over them would lie on those faces: the
+  // region of the shell they bound is incorporated instead. (In a tetrahedral box the same
+  // pair still leaves a hole in a cell that a only touches on its shell: a loop through new
+  // points and a's nodes, whose triangles leave the cell. Not solved yet.)
+  auto on_plane = [](double x, double y) { return Point3{x, y, 0.2 + 0.1 * x + 0.05 * y}; };
+  for (auto type : {io::CellType::Hexahedron, io::CellType::Prism}) {
+    INFO(int(type));
+    SkeletonMesh sk = box_skeleton(type, 2, 2, 2);
+    Fracture a = polygon_fracture(0, {on_plane(0.1, 0.1), on_plane(0.4, 0.12), on_plane(0.3, 0.4)},
+                                  FractureLimit::Recovered);
+    Fracture b = polygon_fracture(1, {on_plane(0.15, 0.05), on_plane(0.45, 0.3), on_plane(0.05, 0.45)},
+                                  FractureLimit::Extended);
+    insert_fracture(sk, a, InsertionOptions{1e-9, 1e-9});
+    require_valid(sk);
+    insert_fracture(sk, b, InsertionOptions{1e-9, 1e-9});
+    require_valid(sk);
+    for (const auto& w : b.warnings) UNSCOPED_INFO(w);
+    CHECK(b.warnings.empty());
+    CHECK(b.skipped_sub_polygons == 0);
+    CHECK(b.incorporated_faces > 0);
+    // b's surface covers a's: every youngest face of a is one of b's.
+    std::vector<Index> fa, fb;
+    for (Index g : a.surface) sk.youngest_faces(g, fa);
+    for (Index g : b.surface) sk.youngest_faces(g, fb);
+    std::sort(fb.begin(), fb.end());
+    for (Index g : fa) CHECK(std::binary_search(fb.begin(), fb.end(), g));
+    CHECK(surface_area(sk, b) > surface_area(sk, a));
+    CHECK(total_volume(sk) == Approx(1.0).epsilon(1e-13));
   }
 }

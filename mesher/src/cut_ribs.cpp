@@ -110,6 +110,32 @@ void find_cut_ribs(const SkeletonMesh& m, Fracture& f, Scratch& s, std::vector<I
   f.in_bounds_ribs = in_bounds.size();
 }
 
+void classify_and_find_cut_ribs(SkeletonMesh& m, Fracture& f, Scratch& s, std::vector<Index>& in_bounds) {
+  classify_nodes(m, f, s);
+  split_alternating_quads(m, [&](Index n) { return above(s, n); });
+  find_cut_ribs(m, f, s, in_bounds);
+  if (!in_bounds.empty()) return;
+  // No rib crosses the polygon. When the plane passes through nodes with none of the mesh
+  // above them (a fracture on the mesh's upper boundary, or on a face there), counting On
+  // as below leaves it no rib to cut at all, and as above it has: that view is taken when it
+  // finds ribs crossing the polygon, or when the first found no straddling rib.
+  const std::size_t straddling_below = f.straddling_ribs;
+  s.on_counts_above = true;
+  f.straddling_ribs = 0;
+  find_cut_ribs(m, f, s, in_bounds);
+  if (in_bounds.empty() && straddling_below != 0) {
+    s.on_counts_above = false;
+    f.straddling_ribs = 0;
+    find_cut_ribs(m, f, s, in_bounds);
+    return;
+  }
+  // The quadrilaterals that alternate in this view are split, and their diagonals join.
+  split_alternating_quads(m, [&](Index n) { return above(s, n); });
+  in_bounds.clear();
+  f.straddling_ribs = 0;
+  find_cut_ribs(m, f, s, in_bounds);
+}
+
 // A segment in the triangle's plane does not count (Coplanar): then the fracture lies on the
 // face, a case of incorporation.
 bool polygon_edge_crosses_face(const SkeletonMesh& m, const kernel::FracturePolygon& poly, const Face& fc) {

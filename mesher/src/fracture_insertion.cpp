@@ -64,10 +64,8 @@ void insert_once(SkeletonMesh& m, Fracture& f, const InsertionOptions& options, 
   // quadrilaterals whose corners alternate sides), the polyhedra the surface goes through.
   Scratch s;
   s.backoff = &backoff;
-  classify_nodes(m, f, s);
-  split_alternating_quads(m, [&](Index n) { return above(s, n); });
   std::vector<Index> in_bounds;
-  find_cut_ribs(m, f, s, in_bounds);
+  classify_and_find_cut_ribs(m, f, s, in_bounds);
   // A fracture that crosses no rib (thesis chapter 5): the polyhedra it lies in, whole.
   auto edge_crosses_face = [&](const Face& fc) { return polygon_edge_crosses_face(m, f.polygon, fc); };
   const std::vector<Index> cut = in_bounds.empty() ? small_fracture_polyhedra(m, f, s.rib_state, edge_crosses_face)
@@ -87,6 +85,13 @@ void insert_once(SkeletonMesh& m, Fracture& f, const InsertionOptions& options, 
   // youngest here).
   std::sort(f.surface.begin(), f.surface.end());
   f.surface.erase(std::unique(f.surface.begin(), f.surface.end()), f.surface.end());
+  // Snapping left no surface at all (a fracture thin against the tolerances: its
+  // sub-polygons collapsed, or the recovery cut everything away): tried again with the
+  // snaps of the collapsed cuts declined, then without snapping, rather than lose it.
+  if (f.surface.empty() && !cut.empty() && !backoff.exact() && !backoff.final()) {
+    backoff.blame(s.collapse_targets);
+    return;
+  }
   refuse_folds(m, f, backoff);
   detail::refuse_overlaps(m, f, first_face, first_polyhedron, backoff);
 }

@@ -200,7 +200,12 @@ void mesh_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>
   for (std::size_t i = 0; i < cut.size(); ++i) {
     const Index P = cut[i];
     const Index coarse = m.polyhedron(P).coarse;
+    const std::size_t collapsed_before = f.collapsed_sub_polygons;
     PolyhedronCut pc = cut_sub_polygons(m, f, s, P, cut_faces[i], first_new_node, options);
+    if (f.collapsed_sub_polygons > collapsed_before && s.backoff) {
+      const std::vector<Point3> targets = snap_targets(m, s, cut_faces[i]);
+      s.collapse_targets.insert(s.collapse_targets.end(), targets.begin(), targets.end());
+    }
     // An earlier attempt could not split P as it is (snap_backoff.cpp).
     if (pc.failure.empty() && s.backoff && s.backoff->breaks_down(P)) pc.failure = "could not be split as it is";
     const bool sharp = pc.failure.empty() && pc.smallest_dihedral < options.min_dihedral;

@@ -87,6 +87,9 @@ class SnapBackoff {
 struct Scratch {
   SnapBackoff* backoff = nullptr;       // null in the retry, which does not snap
   std::vector<Side> side;               // exact side of every node
+  // The binary view (thesis 3.2.2) counts On as below, unless that leaves the fracture
+  // with no rib to cut while counting it as above does (a plane on the mesh's upper side).
+  bool on_counts_above = false;
   std::vector<std::uint8_t> rib_state;  // 0: not straddling, 1: straddling, 2: crosses the polygon
   std::vector<Index> rib_point;         // intersection node of a rib to split or snap, else kNone
   std::vector<std::uint8_t> rib_new;    // 1 when rib_point is a new node (the rib is split)
@@ -99,6 +102,9 @@ struct Scratch {
   std::vector<Point3> candidate_point;
   std::vector<Index> candidate_rib;
   std::vector<std::uint8_t> candidate_near_source;  // the nearer rib end (exact, TolDist query)
+  // Snap targets of the cuts where a sub-polygon collapsed (snapped to fewer than 3 nodes):
+  // blamed when the fracture would end with no surface at all.
+  std::vector<Point3> collapse_targets;
 };
 
 /// Coordinates of a node, or (with a scratch) of a candidate intersection point.
@@ -110,13 +116,22 @@ struct PointAt {
   }
 };
 
-/// The binary side of node n (thesis 3.2.2): On counts as below.
-inline bool above(const Scratch& s, Index n) { return s.side[n] == Side::Above; }
+/// The binary side of an exact side (thesis 3.2.2): On counts as below, or as above when
+/// the scratch says so.
+inline bool above(const Scratch& s, Side side) {
+  return side == Side::Above || (s.on_counts_above && side == Side::On);
+}
+/// The binary side of node n.
+inline bool above(const Scratch& s, Index n) { return above(s, s.side[n]); }
 
 // --- cut_ribs.cpp: Steps 0 and 1 (thesis 3.2.2-3.2.4) and the limits' selection (3.4).
 
 /// Step 0: the exact side of every node.
 void classify_nodes(const SkeletonMesh& m, const Fracture& f, Scratch& s);
+/// Steps 0 and 1 together: the sides of the nodes, the quadrilaterals whose corners
+/// alternate split, the ribs cut and those that cross the polygon (`in_bounds`), in the
+/// binary view that gives the fracture ribs to cut.
+void classify_and_find_cut_ribs(SkeletonMesh& m, Fracture& f, Scratch& s, std::vector<Index>& in_bounds);
 /// Step 1: the youngest ribs with ends on both sides (rib_state 1), and those of them that
 /// cross the polygon (rib_state 2, appended to `in_bounds`).
 void find_cut_ribs(const SkeletonMesh& m, Fracture& f, Scratch& s, std::vector<Index>& in_bounds);
@@ -198,6 +213,12 @@ PolyhedronCut cut_sub_polygons(SkeletonMesh& m, Fracture& f, const Scratch& s, I
                                const std::vector<CutFace>& cfs, Index first_new_node,
                                const InsertionOptions& options);
 /// The corner opposite edge (a, b) in the triangle of `tris` that has that edge, or kNone.
+/// --- region_incorporation.cpp: Algorithm 3.3.3 over several faces. Does the loop (nodes,
+/// ribs[j] joining nodes[j] and nodes[j + 1]) bound a region of P's shell whose faces lie on
+/// the fracture (every corner a loop node or within rounding of the plane, decided exactly:
+/// min(tol_dist, kRoundingFloor x the loop's extent))? Its faces, sorted, in `faces`.
+bool try_region_incorporation(const SkeletonMesh& m, const Fracture& f, Index P, const std::vector<Index>& nodes,
+                              const std::vector<Index>& ribs, double tol_dist, std::vector<Index>& faces);
 Index apex_at_edge(const Triangles& tris, Index a, Index b);
 
 // --- snap_backoff.cpp: snapping backed off where exact checks refuse it.
@@ -228,6 +249,7 @@ struct Retry {
   std::vector<Apex> apex;
   std::vector<std::uint8_t> retried_for_angle;
   std::vector<Index> surface_nodes;
+  bool on_counts_above = false;  // the binary view of the attempt (Scratch)
 };
 
 /// Plans the retry of polyhedron P (its cut faces `cfs`, intersection points decided) in

@@ -46,9 +46,9 @@ Apex tetrahedra_apex(const SkeletonMesh& m, const Triangles& tris, const std::ve
       worst = std::min(worst, kernel::tetrahedron_gamma_gmsh(a, b, c, d));
     }
     if (worst < best_quality) return -1.0;
-    const bool d_above = side == Side::Above;
+    const bool d_above = above(s, side);
     for (Index w : vertices) {
-      if (w == v || on_surface[w] || (s.side[w] == Side::Above) == d_above) continue;
+      if (w == v || on_surface[w] || above(s, w) == d_above) continue;
       const auto q = kernel::query_rib_snap(plane, d, m.node(w), tol_dist);
       if (q.source_distance_vs_tol != kernel::Comparison::Larger ||
           q.target_distance_vs_tol != kernel::Comparison::Larger)
@@ -65,12 +65,12 @@ Apex tetrahedra_apex(const SkeletonMesh& m, const Triangles& tris, const std::ve
   };
   for (Index v : vertices)
     if (!on_surface[v]) consider(m.node(v), v, s.side[v]);
-  // Centroids: of all vertices, of those above, of those below (On counts as below).
+  // Centroids: of all vertices, of those above, of those below (in the binary view).
   for (int which = 0; which < 3; ++which) {
     double x = 0, y = 0, z = 0;
     int n = 0;
     for (Index w : vertices) {
-      const bool w_above = !on_surface[w] && s.side[w] == Side::Above;
+      const bool w_above = !on_surface[w] && above(s, w);
       if ((which == 1 && !w_above) || (which == 2 && w_above)) continue;
       x += m.node(w).x, y += m.node(w).y, z += m.node(w).z;
       ++n;
@@ -214,6 +214,7 @@ bool plan_retry(const SkeletonMesh& m, const Fracture& f, const Scratch& s, Inde
   retry.polyhedra.push_back(P);
   retry.apex.push_back(apex);
   retry.retried_for_angle.push_back(for_angle);
+  retry.on_counts_above = s.on_counts_above;
   for (const CutFace& cf : cfs)
     for (Index r : {cf.rib_in, cf.rib_out}) retry.surface_nodes.push_back(s.rib_point[r]);
   return true;
@@ -232,6 +233,7 @@ void retry_in_tetrahedra(SkeletonMesh& m, Fracture& f, const Retry& retry, const
   }
   Scratch s;
   classify_nodes(m, f, s);
+  s.on_counts_above = retry.on_counts_above;
   std::vector<std::uint8_t> on_surface(m.node_count(), 0);
   for (Index n : retry.surface_nodes) on_surface[n] = 1;
   // The nodes already on the fracture count as on it (binary: below), whatever rounding

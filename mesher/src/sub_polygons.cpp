@@ -23,6 +23,8 @@ namespace {
 
 using Loop = std::pair<std::vector<Index>, std::vector<Index>>;  // nodes, and the ribs joining them
 
+constexpr const char* kOverlapsExistingFace = "would overlap an existing face after snapping";
+
 // Algorithm 3.3.2, BuildSubPolygon: from face to face of cfs through the exit rib, from face
 // `start` back to it (marked in `used`). pts[j] is where step j leaves face via[j].
 // Returns false when the walk does not come back to `start` within one visit per cut face:
@@ -448,7 +450,7 @@ const char* triangulate_loop(SkeletonMesh& m, const Fracture& f, Index P, const 
   // (snapped) nodes can be bent out of P: a loop of new points lies in the fracture's plane,
   // and so does its triangulation.
   if (tris.empty()) return "does not project to a simple polygon after snapping";
-  if (overlaps_existing_face(m, nodes, ribs, tris)) return "would overlap an existing face after snapping";
+  if (overlaps_existing_face(m, nodes, ribs, tris)) return kOverlapsExistingFace;
   const bool snapped_loop = std::any_of(nodes.begin(), nodes.end(), [&](Index n) { return n < first_new_node; });
   if (snapped_loop && !cut_points_into(m, P, nodes, ribs, tris)) return "would leave its polyhedron after snapping";
   // A plane's section of a non-convex polyhedron may wrap around a dent of its shell.
@@ -472,8 +474,20 @@ void add_loop(SkeletonMesh& m, Fracture& f, Index P, Loop&& loop, Index first_ne
     cut.incorporated.push_back(g);
     return;
   }
+  // The loop may bound faces of the shell that are on the fracture already (a coplanar
+  // fracture's, a coarse face that others refined): when it runs through existing nodes
+  // only, or when triangles over it would lie on existing faces, that region is the piece.
+  std::vector<Index> region;
+  auto incorporate_region = [&] {
+    if (!try_region_incorporation(m, f, P, nodes, ribs, options.tol_dist, region)) return false;
+    cut.incorporated.insert(cut.incorporated.end(), region.begin(), region.end());
+    return true;
+  };
+  const bool existing_nodes = std::all_of(nodes.begin(), nodes.end(), [&](Index n) { return n < first_new_node; });
+  if (existing_nodes && incorporate_region()) return;
   Triangles tris;
   if (const char* failure = triangulate_loop(m, f, P, nodes, ribs, first_new_node, shell, tris)) {
+    if (!existing_nodes && failure == kOverlapsExistingFace && incorporate_region()) return;
     if (cut.failure.empty()) cut.failure = failure;
     return;
   }
