@@ -28,6 +28,8 @@ add_library(dfnkit_converters STATIC
   src/msh_write.cpp
   src/output_buffer.cpp
   src/parse_error.cpp
+  src/report_html.cpp
+  src/report_view.cpp
   src/two_scale_check.cpp
   src/two_scale_check_coarse.cpp
   src/two_scale_check_fidelity.cpp

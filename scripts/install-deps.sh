@@ -13,6 +13,8 @@ packages=(
   catch2 librapidcheck-dev libbenchmark-dev
   # independent readers our files are checked against
   gmsh python3-gmsh python3-meshio python3-numpy python3-netcdf4 netcdf-bin
+  # the HTML report is rendered in a headless browser (tests/python/report_render.py)
+  chromium
   # the layout check (scripts/check_structure.py) reads function extents with ctags
   universal-ctags
 )

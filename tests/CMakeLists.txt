@@ -69,7 +69,7 @@ target_compile_definitions(test_dfnconvert PRIVATE DFNCONVERT="$<TARGET_FILE:dfn
 add_dependencies(test_dfnconvert dfnconvert)
 catch_discover_tests(test_dfnconvert TEST_PREFIX "dfnconvert: ")
 # More command-line tests, one file per concern (support/run_dfnconvert.h runs the tool).
-foreach(_cli outputs inputs discovery)
+foreach(_cli outputs inputs discovery report)
   add_executable(test_dfnconvert_${_cli} test_dfnconvert_${_cli}.cpp $<TARGET_OBJECTS:dfnkit_test_main>)
   target_link_libraries(test_dfnconvert_${_cli} PRIVATE Catch2::Catch2)
   target_include_directories(test_dfnconvert_${_cli} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -105,6 +105,16 @@ if(TARGET dfnkit::mesher)
            COMMAND ${DFNKIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/exodus_sets.py $<TARGET_FILE:dfnconvert>
                    ${DFNKIT_TEST_DATA} ${CMAKE_CURRENT_BINARY_DIR}/scratch/exodus_py)
   set_tests_properties("${_exo_py}" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+# The HTML report: its builder on meshes of the mesher, and the page rendered by headless
+# Chromium (exit 77, skipped, only when chromium is not installed; CI installs it).
+if(TARGET dfnkit::mesher)
+  dfnkit_add_test(report_html dfnkit::converters dfnkit::mesher)
+  set(_report_py "report_html: headless Chromium renders dfnconvert's report, and the picture is not blank")
+  add_test(NAME "${_report_py}"
+           COMMAND ${DFNKIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/report_render.py $<TARGET_FILE:dfnconvert>
+                   ${DFNKIT_TEST_DATA} ${CMAKE_CURRENT_BINARY_DIR}/scratch/report_py)
+  set_tests_properties("${_report_py}" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 if(TARGET dfnkit_tetgen_adapter AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_tetgen_adapter.cpp)
   dfnkit_add_test(tetgen_adapter dfnkit::tetgen_adapter)

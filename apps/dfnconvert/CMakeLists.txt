@@ -2,7 +2,7 @@
 # (which links TetGen, AGPL-3.0, and CGAL's 2D triangulations, GPL-3.0); see LICENSES.md.
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(dfnconvert dfnconvert.cpp common.cpp convert_command.cpp check_command.cpp mesh_command.cpp memory_estimate.cpp info_command.cpp
+add_executable(dfnconvert dfnconvert.cpp common.cpp convert_command.cpp check_command.cpp mesh_command.cpp memory_estimate.cpp info_command.cpp report_command.cpp
                generate_command.cpp generate_parameters.cpp fracture_format.cpp)
 target_link_libraries(dfnconvert PRIVATE dfnkit::converters dfnkit::mesher dfnkit::generator CLI11::CLI11
                                          nlohmann_json::nlohmann_json)

@@ -17,6 +17,21 @@ CLI::App* add_check_command(CLI::App& app, CheckCommandLine& cli) {
       "--two-scale also the two-scale mesh contract (fracture groups, boundaries, intersections, coarse ids, "
       "skeleton, domain boundary)");
   check->add_option("MESH", cli.mesh, "Mesh to check (any readable format)")->required()->check(CLI::ExistingFile);
+  add_two_scale_check_options(*check, cli);
+  check->add_flag("--two-scale", cli.two_scale,
+                  "Run the two-scale check on the mesh alone (implied by --fractures and --coarse)");
+  check->footer(
+      "Examples:\n"
+      "  dfnconvert check examples/coarse.msh\n"
+      "  dfnconvert mesh --coarse examples/coarse.msh --fractures examples/two_fractures.csv -o check_example.msh\n"
+      "  dfnconvert check check_example.msh --fractures examples/two_fractures.csv --coarse examples/coarse.msh\n"
+      "Default --tol-dist: the JSON configuration's TolDist, else " +
+      default_text(dfn::io::kDefaultCheckTolDist) + ".");
+  return check;
+}
+
+void add_two_scale_check_options(CLI::App& command, CheckCommandLine& cli) {
+  CLI::App* check = &command;
   auto* fractures_opt =
       check->add_option("--fractures", cli.fractures,
                         "Fracture list the mesh was made from (.json thesis configuration or list, .csv, .geo, .dat of dfnWorks): "
@@ -57,16 +72,6 @@ CLI::App* add_check_command(CLI::App& app, CheckCommandLine& cli) {
       ->check(CLI::Range(0.0, 0.1));
   check->add_flag("--project-to-plane", cli.project_to_plane,
                   "Project nearly planar fractures onto their best-fit plane, as `mesh --project-to-plane`");
-  check->add_flag("--two-scale", cli.two_scale,
-                  "Run the two-scale check on the mesh alone (implied by --fractures and --coarse)");
-  check->footer(
-      "Examples:\n"
-      "  dfnconvert check examples/coarse.msh\n"
-      "  dfnconvert mesh --coarse examples/coarse.msh --fractures examples/two_fractures.csv -o check_example.msh\n"
-      "  dfnconvert check check_example.msh --fractures examples/two_fractures.csv --coarse examples/coarse.msh\n"
-      "Default --tol-dist: the JSON configuration's TolDist, else " +
-      default_text(dfn::io::kDefaultCheckTolDist) + ".");
-  return check;
 }
 
 namespace {
@@ -96,37 +101,40 @@ dfn::io::FractureList read_check_fractures(const CheckCommandLine& cli, dfn::io:
 
 }  // namespace
 
-int run_check(const CheckCommandLine& cli) {
-  const dfn::io::Mesh mesh = read_with_progress(cli.mesh);
-  const dfn::io::MeshCheckReport report = dfn::io::check_mesh(mesh);
-  std::cout << cli.mesh << ":\n" << dfn::io::format_report(report);
-  if (!cli.two_scale && cli.fractures.empty() && cli.coarse.empty()) return report.ok() ? kOk : kBadInput;
+dfn::io::TwoScaleCheckOptions two_scale_check_options(const CheckCommandLine& cli, TwoScaleCheckInputs& in) {
   dfn::io::TwoScaleCheckOptions o;
   o.names = cli.names == "dfnmesh" ? dfn::io::GroupNames::Dfnmesh : dfn::io::GroupNames::Dfnkit;
-  std::optional<dfn::io::Mesh> coarse;
   if (!cli.coarse.empty()) {
-    coarse = read_with_progress(cli.coarse);
-    o.coarse = &*coarse;
+    in.coarse = read_with_progress(cli.coarse);
+    o.coarse = &*in.coarse;
   }
-  dfn::io::FractureList fractures;
-  std::string tol_source = "default";
   if (!cli.fractures.empty()) {
-    fractures = read_check_fractures(cli, o, tol_source);
-    o.fractures = &fractures;
+    in.fractures = read_check_fractures(cli, o, in.tol_source);
+    o.fractures = &in.fractures;
   }
   if (cli.tol_angle >= 0) o.tol_angle = cli.tol_angle;
   if (cli.min_gamma >= 0) o.min_gamma = cli.min_gamma;
   if (!cli.limit.empty()) o.limit = dfn::parse_fracture_limit(cli.limit);
   if (cli.tol_dist >= 0) {
     o.tol_dist = cli.tol_dist;
-    tol_source = "--tol-dist";
+    in.tol_source = "--tol-dist";
   }
+  return o;
+}
+
+int run_check(const CheckCommandLine& cli) {
+  const dfn::io::Mesh mesh = read_with_progress(cli.mesh);
+  const dfn::io::MeshCheckReport report = dfn::io::check_mesh(mesh);
+  std::cout << cli.mesh << ":\n" << dfn::io::format_report(report);
+  if (!cli.two_scale && cli.fractures.empty() && cli.coarse.empty()) return report.ok() ? kOk : kBadInput;
+  TwoScaleCheckInputs in;
+  const dfn::io::TwoScaleCheckOptions o = two_scale_check_options(cli, in);
   const dfn::io::TwoScaleCheckReport two = dfn::io::check_two_scale_mesh(mesh, o);
   std::cout << "two-scale check of " << cli.mesh;
   if (!cli.coarse.empty()) std::cout << " against coarse mesh " << cli.coarse;
   if (!cli.fractures.empty())
-    std::cout << " with fractures " << cli.fractures << " (" << fractures.fractures.size() << " fractures, tol_dist "
-              << o.tol_dist << " from " << tol_source << ")";
+    std::cout << " with fractures " << cli.fractures << " (" << in.fractures.fractures.size() << " fractures, tol_dist "
+              << o.tol_dist << " from " << in.tol_source << ")";
   std::cout << ", " << dfn::io::to_string(o.names) << " names:\n" << dfn::io::format_report(two);
   return report.ok() && two.ok() ? kOk : kBadInput;
 }

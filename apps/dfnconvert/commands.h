@@ -11,6 +11,8 @@
 #include <CLI/CLI.hpp>
 
 #include "dfnkit/io/fracture_json.h"
+#include "dfnkit/io/report_html.h"
+#include "dfnkit/io/two_scale_check.h"
 #include "dfnkit/mesher/parameters.h"
 
 namespace dfnconvert {
@@ -41,6 +43,27 @@ void add_fracture_format_option(CLI::App& command, std::string& format);
 dfn::io::FractureList read_fracture_option(const std::string& path, const std::string& format,
                                            const dfn::io::FractureReadOptions& options);
 int run_check(const CheckCommandLine& cli);
+/// The two-scale check's options (--fractures, --coarse, tolerances, --names, ...) on
+/// `command`: shared by check and report.
+void add_two_scale_check_options(CLI::App& command, CheckCommandLine& cli);
+/// What those options make the check read; it must outlive the options made from it.
+struct TwoScaleCheckInputs {
+  std::optional<dfn::io::Mesh> coarse;
+  dfn::io::FractureList fractures;
+  std::string tol_source = "default";  ///< where tol_dist came from, for messages
+};
+/// Reads the coarse mesh and fracture list the options name into `in`, and returns the
+/// check's options.
+dfn::io::TwoScaleCheckOptions two_scale_check_options(const CheckCommandLine& cli, TwoScaleCheckInputs& in);
+
+// --- report (report_command.cpp) ----------------------------------------------------------
+struct ReportCommandLine {
+  CheckCommandLine check;  ///< MESH and the two-scale check's options
+  std::string out, title;
+  std::size_t max_view_triangles = dfn::io::HtmlReportOptions{}.max_view_triangles;
+};
+CLI::App* add_report_command(CLI::App& app, ReportCommandLine& cli);
+int run_report(const ReportCommandLine& cli);
 
 // --- info (info_command.cpp) -----------------------------------------------------------------
 struct InfoCommandLine {

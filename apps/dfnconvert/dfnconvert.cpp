@@ -83,6 +83,7 @@ int main(int argc, char** argv) {
       "  dfnconvert check two_fractures.msh --fractures examples/two_fractures.csv\n"
       "  dfnconvert info two_fractures.msh\n"
       "  dfnconvert convert two_fractures.msh two_fractures.vtu\n"
+      "  dfnconvert report two_fractures.msh --fractures examples/two_fractures.csv -o two_fractures.html\n"
       "Run dfnconvert SUBCOMMAND --help for its options and examples.\n\n"
       "Exit codes: 0 success, 1 bad input or a failed check, 2 usage error, 3 internal error.\n"
       "Messages go to stderr. Output files are written to a temporary name beside the target\n"
@@ -99,6 +100,8 @@ int main(int argc, char** argv) {
   GenerateCommandLine generate_cli;
   CLI::App* generate = add_generate_command(app, generate_cli);
   CLI::App* info = add_info_command(app, info_cli);
+  ReportCommandLine report_cli;
+  CLI::App* report = add_report_command(app, report_cli);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -118,6 +121,7 @@ int main(int argc, char** argv) {
     if (check->parsed()) return run_check(check_cli);
     if (generate->parsed()) return run_generate(generate_cli);
     if (info->parsed()) return run_info(info_cli);
+    if (report->parsed()) return run_report(report_cli);
     return kUsage;
   });
 }
