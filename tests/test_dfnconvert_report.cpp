@@ -49,6 +49,7 @@ TEST_CASE("dfnconvert report writes one page with a row per fracture and the che
   const bool ok = check.code == 0;
   CHECK(html.find(ok ? "two-scale check: ok" : "two-scale check: FAILED") != std::string::npos);
   CHECK(html.find("dfnkit report: " + m.string()) != std::string::npos);
+  CHECK(html.find("tol_dist 0.1 (--tol-dist), tol_angle 0.1, min_gamma 1e-6, dfnkit names") != std::string::npos);
 }
 
 TEST_CASE("dfnconvert report -o - writes the page to standard output, and -q keeps stderr quiet") {

@@ -42,6 +42,10 @@ int run_report(const ReportCommandLine& cli) {
   ro.mesh_name = cli.check.mesh;
   ro.fractures_name = cli.check.fractures;
   ro.max_view_triangles = cli.max_view_triangles;
+  ro.check_settings = "tol_dist " + default_text(o.tol_dist) + " (" + in.tol_source + "), tol_angle " +
+                      default_text(o.tol_angle) + ", min_gamma " + default_text(o.min_gamma) + ", " +
+                      dfn::io::to_string(o.names) + " names" + (o.limit ? ", limit " + cli.check.limit : "") +
+                      (cli.check.coarse.empty() ? "" : ", coarse mesh " + cli.check.coarse);
   out.stream() << dfn::io::html_report(mesh, check, ro);
   out.commit();
   if (verbosity() > 0)

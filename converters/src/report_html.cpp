@@ -143,7 +143,7 @@ std::string quality_cells(const kernel::QualityHistogram& h) {
          std::to_string(below) + " (" + fmt(100.0 * double(below) / double(h.count()), 3) + " %)</td>";
 }
 
-std::string summary(const Mesh& mesh, const TwoScaleCheckReport& r) {
+std::string summary(const Mesh& mesh, const TwoScaleCheckReport& r, const HtmlReportOptions& options) {
   std::size_t triangles = 0, edges = 0;
   for (const auto& f : r.fractures) triangles += f.triangles;
   for (const auto& x : r.intersections) edges += x.edges;
@@ -159,6 +159,7 @@ std::string summary(const Mesh& mesh, const TwoScaleCheckReport& r) {
   s << row("near-degenerate tetrahedra", std::to_string(r.degenerate_tetrahedra) + " (gamma below " + fmt(r.min_gamma) + ")");
   s << row("check", r.ok() ? "<span class=\"ok\">two-scale check: ok</span>"
                            : "<span class=\"failed\">two-scale check: FAILED</span>");
+  if (!options.check_settings.empty()) s << row("checked with", escape(options.check_settings));
   s << row("problems / notes", std::to_string(r.problems.size()) + " / " + std::to_string(r.notes.size()));
   s << "</table>\n";
   if (!r.problems.empty()) {
@@ -240,7 +241,7 @@ std::string html_report(const Mesh& mesh, const TwoScaleCheckReport& check, cons
     if (!options.fractures_name.empty()) s << (options.mesh_name.empty() ? "" : ", ") << "fractures " << escape(options.fractures_name);
     s << "</p>\n";
   }
-  s << "<h2>Summary</h2>\n" << summary(mesh, check);
+  s << "<h2>Summary</h2>\n" << summary(mesh, check, options);
   s << "<h2>Fracture surfaces</h2>\n" << report::view_svg(mesh, check, options);
   s << "<h2>Quality</h2>\n" << quality(check);
   s << "<h2>Fractures</h2>\n" << fracture_table(check);

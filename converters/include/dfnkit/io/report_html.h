@@ -28,6 +28,7 @@ struct HtmlReportOptions {
   std::string title = "dfnkit mesh report";
   std::string mesh_name;       ///< the mesh's file, shown under the title ("" : not shown)
   std::string fractures_name;  ///< the fracture list's file ("" : none was given)
+  std::string check_settings;  ///< how the check ran (tolerances, names), shown with the verdict
   /// The view draws every fracture triangle up to this many (painter's order, each with its
   /// edges). Above it, the triangles are merged into patches (one per fracture and cell of a
   /// grid over the bounding box, as many as this at most), each drawn as its outline: the
