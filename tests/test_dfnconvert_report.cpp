@@ -52,6 +52,20 @@ TEST_CASE("dfnconvert report writes one page with a row per fracture and the che
   CHECK(html.find("tol_dist 0.1 (--tol-dist), tol_angle 0.1, min_gamma 1e-6, dfnkit names") != std::string::npos);
 }
 
+TEST_CASE("dfnconvert report against another fracture list writes the page with the check's FAILED verdict") {
+  const fs::path d = scratch("report_failed");
+  const fs::path m = case2_mesh(d);
+  const std::string case1 = std::string(DFNKIT_TEST_DATA) + "/berre2021/csv/case1.csv";
+  const Run r = run("report " + q(m) + " --fractures '" + case1 + "' -o " + q(d / "r.html"));
+  INFO(r.out);
+  CHECK(r.code == 0);
+  CHECK(r.out.find("two-scale check FAILED") != std::string::npos);
+  const std::string html = read_file(d / "r.html");
+  CHECK(html.find("two-scale check: FAILED") != std::string::npos);
+  CHECK(occurrences(html, "<li>") > 0);
+  CHECK(occurrences(html, "<span class=\"failed\">FAILED</span>") > 0);
+}
+
 TEST_CASE("dfnconvert report -o - writes the page to standard output, and -q keeps stderr quiet") {
   const fs::path d = scratch("report_stdout");
   const fs::path m = case2_mesh(d);

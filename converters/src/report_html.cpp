@@ -160,7 +160,8 @@ std::string summary(const Mesh& mesh, const TwoScaleCheckReport& r, const HtmlRe
   s << row("check", r.ok() ? "<span class=\"ok\">two-scale check: ok</span>"
                            : "<span class=\"failed\">two-scale check: FAILED</span>");
   if (!options.check_settings.empty()) s << row("checked with", escape(options.check_settings));
-  s << row("problems / notes", std::to_string(r.problems.size()) + " / " + std::to_string(r.notes.size()));
+  s << row("problem lines (the first of each kind) / notes",
+           std::to_string(r.problems.size()) + " / " + std::to_string(r.notes.size()));
   s << "</table>\n";
   if (!r.problems.empty()) {
     s << "<ul class=\"problems\">\n";
