@@ -122,7 +122,7 @@ body { font-family: sans-serif; margin: 24px; color: #222; max-width: 1150px; }
 h1 { font-size: 22px; margin-bottom: 4px; } h2 { font-size: 18px; margin-top: 28px; }
 table { border-collapse: collapse; font-size: 13px; }
 td, th { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }
-th { background: #f0f0f0; } td.name, th.name { text-align: left; }
+th { background: #f0f0f0; } td.name, th.name, table.summary td { text-align: left; }
 .ok { color: #1a7f37; font-weight: bold; } .failed { color: #c62828; font-weight: bold; }
 .source { color: #555; font-size: 13px; } .problems { font-size: 12px; color: #7a1f1f; }
 .swatch { display: inline-block; width: 14px; height: 14px; border: 1px solid #555; vertical-align: middle; }
