@@ -1,9 +1,12 @@
 # dfnkit::converters — readers and writers of meshes and fracture lists, the box generator.
 # They see the mesh model (dfnkit::mesh), never the mesher.
-# Licence: LGPL-3.0-or-later (links the model and the kernel, exodusII (BSD-3), nlohmann-json (MIT)).
+# Licence: LGPL-3.0-or-later (links the model and the kernel, exodusII (BSD-3), zlib (zlib licence),
+# nlohmann-json (MIT)).
 find_package(nlohmann_json 3 REQUIRED)
 find_library(DFNKIT_EXODUS_LIBRARY exoIIv2c REQUIRED)
 find_path(DFNKIT_EXODUS_INCLUDE exodusII.h REQUIRED)
+# Compressed .vtu (vtkZLibDataCompressor). Debian: zlib1g-dev.
+find_package(ZLIB REQUIRED)
 
 add_library(dfnkit_converters STATIC
   src/atomic_file.cpp
@@ -37,6 +40,8 @@ add_library(dfnkit_converters STATIC
   src/vtu_read.cpp
   src/vtu_write.cpp
   src/vtu_xml.cpp
+  src/vtu_zlib.cpp
+  src/vtk_legacy_write.cpp
 )
 add_library(dfnkit::converters ALIAS dfnkit_converters)
 set_target_properties(dfnkit_converters PROPERTIES EXPORT_NAME converters POSITION_INDEPENDENT_CODE ON)
@@ -45,7 +50,7 @@ target_include_directories(dfnkit_converters PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(dfnkit_converters PRIVATE ${DFNKIT_EXODUS_INCLUDE})
 target_link_libraries(dfnkit_converters PUBLIC dfnkit::mesh
-                                        PRIVATE nlohmann_json::nlohmann_json ${DFNKIT_EXODUS_LIBRARY})
+                                        PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB ${DFNKIT_EXODUS_LIBRARY})
 target_compile_options(dfnkit_converters PRIVATE -Wall -Wextra)
 
 # Install: the static library with its headers, exported as dfnkit::converters. A static

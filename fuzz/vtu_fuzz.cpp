@@ -4,9 +4,10 @@
 // (bad input is rejected with a message), or a mesh. Findings: any other exception (an
 // AssertionError from DFN_ASSERT, std::bad_alloc from a size not checked before allocating,
 // anything else), a crash or sanitizer report, a mesh that fails Mesh::is_valid(), and a mesh
-// that does not survive writing in each encoding (raw appended, base64, ASCII) and reading
-// back unchanged. Seeds: fuzz/corpus/vtu (the test files of tests/data/vtu and small
-// files of each encoding).
+// that does not survive writing in each encoding (raw appended, base64, ASCII; the binary
+// ones also zlib-compressed) and reading back unchanged. Seeds: fuzz/corpus/vtu (the test
+// files of tests/data/vtu, small files of each encoding, compressed files of dfnkit, meshio
+// and VTK's writer, and compressed files with corrupt headers).
 
 #include <cstdint>
 #include <cstdio>
@@ -30,9 +31,18 @@ using namespace dfn::io;
   __builtin_trap();
 }
 
-const char* name_of(VtuEncoding e) {
+const char* name_of(VtuEncoding e, VtuCompression c) {
+  if (c == VtuCompression::Zlib) return e == VtuEncoding::AppendedRaw ? "zlib raw" : "zlib base64";
   return e == VtuEncoding::AppendedRaw ? "raw" : (e == VtuEncoding::Base64 ? "base64" : "ascii");
 }
+
+struct Way {
+  VtuEncoding encoding;
+  VtuCompression compression;
+};
+constexpr Way kWays[] = {{VtuEncoding::AppendedRaw, VtuCompression::None}, {VtuEncoding::Base64, VtuCompression::None},
+                         {VtuEncoding::Ascii, VtuCompression::None},       {VtuEncoding::AppendedRaw, VtuCompression::Zlib},
+                         {VtuEncoding::Base64, VtuCompression::Zlib}};
 
 void run(std::string_view input) {
   Mesh mesh;
@@ -45,22 +55,24 @@ void run(std::string_view input) {
   }
   std::string why;
   if (!mesh.is_valid(&why)) fail("read_vtu_buffer returned an invalid mesh: " + why);
-  for (VtuEncoding enc : {VtuEncoding::AppendedRaw, VtuEncoding::Base64, VtuEncoding::Ascii}) {
+  for (const Way& way : kWays) {
+    const char* name = name_of(way.encoding, way.compression);
     std::ostringstream out;
     VtuWriteOptions opt;
-    opt.encoding = enc;
+    opt.encoding = way.encoding;
+    opt.compression = way.compression;
     try {
       write_vtu(mesh, out, opt);
     } catch (const std::exception& e) {
-      fail(std::string("writing a mesh that was read (") + name_of(enc) + ") threw: " + e.what());
+      fail(std::string("writing a mesh that was read (") + name + ") threw: " + e.what());
     }
     Mesh back;
     try {
       back = read_vtu_buffer(out.str(), "roundtrip.vtu");
     } catch (const std::exception& e) {
-      fail(std::string("reading back what we wrote (") + name_of(enc) + ") threw: " + e.what());
+      fail(std::string("reading back what we wrote (") + name + ") threw: " + e.what());
     }
-    if (!(back == mesh)) fail(std::string("the ") + name_of(enc) + " round trip changed the mesh");
+    if (!(back == mesh)) fail(std::string("the ") + name + " round trip changed the mesh");
   }
 }
 

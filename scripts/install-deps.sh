@@ -9,10 +9,14 @@ packages=(
   # libraries: CGAL (LGPL kernel parts) with GMP/MPFR; JSON, command line, Exodus II
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev nlohmann-json3-dev libcli11-dev
   libexodusii-dev libnetcdf-dev libtet1.5-dev libboost-graph-dev
+  # compressed .vtu (vtkZLibDataCompressor)
+  zlib1g-dev
   # tests and benchmarks
   catch2 librapidcheck-dev libbenchmark-dev
   # independent readers our files are checked against
   gmsh python3-gmsh python3-meshio python3-numpy python3-netcdf4 netcdf-bin
+  # VTK's own readers (the ones ParaView uses) for our .vtu and .vtk
+  python3-vtk9
   # the layout check (scripts/check_structure.py) reads function extents with ctags
   universal-ctags
 )

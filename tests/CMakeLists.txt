@@ -41,7 +41,7 @@ find_program(DFNKIT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 # Gmsh's SICN against python3-gmsh.
 target_compile_definitions(test_quality PRIVATE DFNKIT_PYTHON="${DFNKIT_PYTHON}"
                            DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
-foreach(module mesh msh vtu exodus fracture_list fracture_cleanup output_files fracture_dfnworks box polygon_area)
+foreach(module mesh msh vtu vtu_zlib vtk_legacy exodus fracture_list fracture_cleanup output_files fracture_dfnworks box polygon_area)
   dfnkit_add_test(${module} dfnkit::converters)
   target_compile_definitions(test_${module} PRIVATE DFNKIT_PYTHON="${DFNKIT_PYTHON}"
                              DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
@@ -105,6 +105,13 @@ if(TARGET dfnkit::mesher)
            COMMAND ${DFNKIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/exodus_sets.py $<TARGET_FILE:dfnconvert>
                    ${DFNKIT_TEST_DATA} ${CMAKE_CURRENT_BINARY_DIR}/scratch/exodus_py)
   set_tests_properties("${_exo_py}" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # VTK's own readers (ParaView's) on the .vtu (uncompressed, zlib) and .vtk (ASCII, BINARY)
+  # that dfnconvert writes, against meshio's reading of the .msh (exit 77: skipped).
+  set(_vtk_py "vtk_readers: VTK's XML and legacy readers read dfnconvert's .vtu and .vtk as meshio reads its .msh")
+  add_test(NAME "${_vtk_py}"
+           COMMAND ${DFNKIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/vtk_readers.py $<TARGET_FILE:dfnconvert>
+                   ${DFNKIT_TEST_DATA} ${CMAKE_CURRENT_BINARY_DIR}/scratch/vtk_py)
+  set_tests_properties("${_vtk_py}" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 if(TARGET dfnkit_tetgen_adapter AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_tetgen_adapter.cpp)
   dfnkit_add_test(tetgen_adapter dfnkit::tetgen_adapter)

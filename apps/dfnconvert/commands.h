@@ -18,6 +18,7 @@ namespace dfnconvert {
 // --- convert ------------------------------------------------------------------------------
 struct ConvertCommandLine {
   std::string in, out, format;
+  std::string vtu_compression;  ///< --vtu-compression (vtk_output.h); empty: not given
   bool binary = false, ascii = false;
 };
 CLI::App* add_convert_command(CLI::App& app, ConvertCommandLine& cli);
@@ -53,6 +54,7 @@ int run_info(const InfoCommandLine& cli);
 struct MeshCommandLine {
   std::string config, coarse, box, cells, cell_type = "hex", fractures, out, limit, names = "dfnkit", stats, format;
   std::string max_memory;  ///< --max-memory; empty: the available memory
+  std::string vtu_compression;  ///< --vtu-compression (vtk_output.h); empty: not given
   double planarity_tol = -1;                 ///< --planarity-tol; -1: the reader's default
   bool project_to_plane = false, strict = false, allow_no_fractures = false;
   std::string fracture_format;                              ///< --fracture-format; empty: by extension

@@ -17,6 +17,7 @@
 #include "dfnkit/mesher/stats_json.h"
 #include "dfnkit/mesher/two_scale_mesh.h"
 #include "dfnkit/mesher/uniform_refinement.h"
+#include "vtk_output.h"
 
 namespace dfnconvert {
 
@@ -85,10 +86,11 @@ CLI::App* add_mesh_command(CLI::App& app, MeshCommandLine& cli) {
                    "Gmsh gamma below which the quality pass works on a tetrahedron (default " +
                        default_text(dfn::mesher::Parameters{}.optimize_gamma) + ")")
       ->check(CLI::Range(0.0, 1.0));
-  mesh->add_option("-o,--output", cli.out, "Output mesh (.msh, .vtu, .exo; - for standard output; default: CONFIG with .msh)");
-  mesh->add_option("--format", cli.format, "Output format: msh22, msh41, vtu or exo (default: from the extension)")
-      ->check(CLI::IsMember({"msh22", "msh41", "vtu", "exo"}));
+  mesh->add_option("-o,--output", cli.out, "Output mesh (.msh, .vtu, .exo, .vtk; - for standard output; default: CONFIG with .msh)");
+  mesh->add_option("--format", cli.format, "Output format: msh22, msh41, vtu, exo or vtk (default: from the extension)")
+      ->check(CLI::IsMember({"msh22", "msh41", "vtu", "exo", "vtk"}));
   mesh->add_flag("--binary", cli.binary, "Binary .msh");
+  add_vtu_compression_option(*mesh, cli.vtu_compression);
   mesh->add_option("--max-memory", cli.max_memory,
                    "Refuse a run whose estimated memory exceeds this size (e.g. 4G, 500M; default: MemAvailable of "
                    "/proc/meminfo)");
@@ -316,6 +318,7 @@ int run_mesh(const MeshCommandLine& cli) {
   dfn::io::MeshWriteOptions wo;
   wo.format = !cli.format.empty() ? *dfn::io::parse_mesh_format(cli.format) : output_format(out_path);
   wo.binary = cli.binary;
+  apply_vtu_compression(cli.vtu_compression, wo);
   dfn::io::StagedOutput mesh_out(out_path);
   std::optional<dfn::io::StagedOutput> stats_out;
   if (!cli.stats.empty()) stats_out.emplace(cli.stats);

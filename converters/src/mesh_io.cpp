@@ -9,6 +9,7 @@
 #include "dfnkit/io/exodus.h"
 #include "dfnkit/io/msh.h"
 #include "dfnkit/io/parse_error.h"
+#include "dfnkit/io/vtk_legacy.h"
 #include "dfnkit/io/vtu.h"
 
 namespace dfn::io {
@@ -19,6 +20,7 @@ const char* to_string(MeshFormat f) {
     case MeshFormat::Msh41: return "msh41";
     case MeshFormat::Vtu: return "vtu";
     case MeshFormat::Exodus: return "exo";
+    case MeshFormat::VtkLegacy: return "vtk";
   }
   return "?";
 }
@@ -28,6 +30,7 @@ std::optional<MeshFormat> parse_mesh_format(std::string_view name) {
   if (name == "msh41" || name == "msh") return MeshFormat::Msh41;
   if (name == "vtu") return MeshFormat::Vtu;
   if (name == "exo" || name == "exodus") return MeshFormat::Exodus;
+  if (name == "vtk") return MeshFormat::VtkLegacy;
   return std::nullopt;
 }
 
@@ -38,8 +41,9 @@ MeshFormat format_from_extension(const std::string& path) {
   if (ext == "msh") return MeshFormat::Msh41;
   if (ext == "vtu") return MeshFormat::Vtu;
   if (ext == "exo" || ext == "e" || ext == "ex2") return MeshFormat::Exodus;
+  if (ext == "vtk") return MeshFormat::VtkLegacy;
   throw dfn::kernel::InputError(path + ": unknown mesh file extension '." + ext +
-                                "' (use .msh, .vtu or .exo, or give --format)");
+                                "' (use .msh, .vtu, .vtk or .exo, or give --format)");
 }
 
 MeshFormat detect_format(const std::string& path) {
@@ -60,6 +64,9 @@ MeshFormat detect_format(const std::string& path) {
     return v.find("2.") != std::string_view::npos ? MeshFormat::Msh22 : MeshFormat::Msh41;
   }
   if (rest.substr(0, 5) == "<?xml" || rest.substr(0, 8) == "<VTKFile") return MeshFormat::Vtu;
+  if (rest.substr(0, 14) == "# vtk DataFile")
+    throw ParseError(path, 1, "a legacy VTK (.vtk) file: dfnkit writes these but reads .vtu (convert it with "
+                              "ParaView or meshio)");
   throw ParseError(path, 0, "not a mesh file dfnkit reads (expected Gmsh .msh, VTK .vtu or Exodus II)");
 }
 
@@ -73,6 +80,7 @@ Mesh read_mesh(const std::string& path, const std::function<void(double)>& progr
     }
     case MeshFormat::Vtu: return read_vtu(path);
     case MeshFormat::Exodus: return read_exodus(path);
+    case MeshFormat::VtkLegacy: break;  // detect_format refuses it
   }
   throw FileError(path + ": unreachable format");
 }
@@ -91,8 +99,16 @@ void write_mesh(const Mesh& mesh, const std::string& path, const MeshWriteOption
     case MeshFormat::Vtu: {
       VtuWriteOptions o;
       o.encoding = options.ascii ? VtuEncoding::Ascii : VtuEncoding::AppendedRaw;
+      o.compression = options.vtu_compression;
       o.progress = options.progress;
       write_vtu(mesh, path, o);
+      return;
+    }
+    case MeshFormat::VtkLegacy: {
+      VtkLegacyWriteOptions o;
+      o.binary = !options.ascii;
+      o.progress = options.progress;
+      write_vtk_legacy(mesh, path, o);
       return;
     }
     case MeshFormat::Exodus: {

@@ -28,6 +28,7 @@
 #include "mapped_file.h"
 #include "vtu_common.h"
 #include "vtu_xml.h"
+#include "vtu_zlib.h"
 
 namespace dfn::io {
 
@@ -108,6 +109,45 @@ struct ArrayRef {
 
 constexpr std::uint64_t kMaxCount = std::uint64_t(1) << 40;  // far beyond any real mesh
 
+// The bytes of a compressed array in raw appended data, read in place.
+class RawBytes final : public ByteReader {
+ public:
+  RawBytes(const unsigned char* p, std::size_t n, const ArrayPlace& place) : p_(p), left_(n), place_(place) {}
+  const unsigned char* next(std::size_t n) override {
+    if (n > left_)
+      place_.src.fail_byte(place_.at, place_.what + ": its compressed data runs past the end of the appended data (truncated file?)");
+    const unsigned char* p = p_;
+    p_ += n;
+    left_ -= n;
+    return p;
+  }
+  std::uint64_t left_bound() const override { return left_; }
+
+ private:
+  const unsigned char* p_;
+  std::size_t left_;
+  const ArrayPlace& place_;
+};
+
+// The bytes of a compressed array in base64 text, decoded as they are asked for.
+class Base64Bytes final : public ByteReader {
+ public:
+  Base64Bytes(Base64Decoder& b64, const ArrayPlace& place) : b64_(b64), place_(place) {}
+  const unsigned char* next(std::size_t n) override {
+    if (n > left_bound())
+      place_.src.fail_byte(place_.at, place_.what + ": its compressed data runs past the end of the base64 text (truncated file?)");
+    buf_.resize(n);
+    b64_.read(n, buf_.data(), place_.what);
+    return buf_.data();
+  }
+  std::uint64_t left_bound() const override { return b64_.chars_left() / 4 * 3 + 3; }
+
+ private:
+  Base64Decoder& b64_;
+  const ArrayPlace& place_;
+  std::vector<unsigned char> buf_;
+};
+
 class VtuReader {
  public:
   VtuReader(std::string_view data, const std::string& name) : src_(data, name) {}
@@ -151,10 +191,13 @@ class VtuReader {
     if (!type) src_.fail_at(root.begin, "<VTKFile> has no type attribute");
     if (*type != "UnstructuredGrid")
       src_.fail_at(root.begin, "this is a VTK " + *type + " file; dfnkit reads only UnstructuredGrid (.vtu)");
-    if (const std::string* comp = root.attribute("compressor"); comp && !comp->empty())
-      src_.fail_at(root.begin, "compressed VTU data (compressor=\"" + *comp +
-                                   "\") is not supported; write the file without compression (meshio: "
-                                   "compression=None; ParaView/VTK: compressor type None)");
+    if (const std::string* comp = root.attribute("compressor"); comp && !comp->empty()) {
+      if (*comp != "vtkZLibDataCompressor")
+        src_.fail_at(root.begin, "compressed VTU data (compressor=" + quoted(*comp) +
+                                     ") is not supported; dfnkit reads vtkZLibDataCompressor (zlib) or no compression "
+                                     "(meshio: compression=\"zlib\" or None; ParaView/VTK: compressor type ZLib or None)");
+      compressed_ = true;
+    }
     if (const std::string* bo = root.attribute("byte_order")) {
       if (*bo == "LittleEndian") swap_ = std::endian::native != std::endian::little;
       else if (*bo == "BigEndian") swap_ = std::endian::native != std::endian::big;
@@ -230,6 +273,7 @@ class VtuReader {
   // Where value i of the array lies, for messages: a line for ASCII, a byte offset for binary.
   [[noreturn]] void fail_value(const ArrayRef& a, std::size_t i, const std::string& msg) const {
     const std::size_t size = std::size_t(info(a.type).size);
+    if (compressed_ && a.format != ArrayRef::Ascii) src_.fail_byte(data_start(a), msg + " (in compressed data)");
     if (a.format == ArrayRef::AppendedData && appended_.raw)
       src_.fail_byte(appended_.begin + a.offset + header_size_ + i * size, msg);
     if (a.format == ArrayRef::Ascii) {
@@ -244,9 +288,13 @@ class VtuReader {
       src_.fail_at(a.el->begin, msg);
     }
     // Base64: about where the value's characters are.
-    const std::size_t start = a.format == ArrayRef::Binary ? (a.el->text.empty() ? a.el->begin : a.el->text[0].first)
-                                                           : appended_.begin + a.offset;
-    src_.fail_byte(start + (header_size_ + i * size) * 4 / 3, msg);
+    src_.fail_byte(data_start(a) + (header_size_ + i * size) * 4 / 3, msg);
+  }
+
+  // Where a binary array's data begins: its text, or its place in the appended data.
+  std::size_t data_start(const ArrayRef& a) const {
+    if (a.format == ArrayRef::Binary) return a.el->text.empty() ? a.el->begin : a.el->text[0].first;
+    return appended_.begin + std::size_t(std::min<std::uint64_t>(a.offset, appended_.end - appended_.begin));
   }
 
   template <class T>
@@ -317,7 +365,7 @@ class VtuReader {
   /// For a raw appended array of `count` values: validates its block and returns its bytes;
   /// nullptr for arrays stored otherwise.
   const unsigned char* raw_bytes(const ArrayRef& a, std::uint64_t count) const {
-    if (a.format != ArrayRef::AppendedData || !appended_.raw) return nullptr;
+    if (a.format != ArrayRef::AppendedData || !appended_.raw || compressed_) return nullptr;
     const std::size_t at = appended_.begin + std::size_t(std::min<std::uint64_t>(a.offset, kMaxCount));
     if (a.offset > appended_.end - appended_.begin || appended_.end - at < header_size_)
       src_.fail_at(a.el->begin, what(a) + ": offset " + std::to_string(a.offset) + " is beyond the end of the appended data (truncated file?)");
@@ -350,25 +398,53 @@ class VtuReader {
       convert(a, raw, std::size_t(count), out.data() + old);
       return;
     }
-    const std::vector<unsigned char> bytes = base64_bytes(a, count);
+    const std::vector<unsigned char> bytes = compressed_ ? compressed_bytes(a, count) : base64_bytes(a, count);
     out.resize(old + std::size_t(count));
     convert(a, bytes.data(), std::size_t(count), out.data() + old);
   }
 
-  /// The decoded block of a base64 array, inline or appended, of `count` values.
-  std::vector<unsigned char> base64_bytes(const ArrayRef& a, std::uint64_t count) const {
+  /// A decoder of a base64 array's text, inline or appended.
+  Base64Decoder base64_decoder(const ArrayRef& a) const {
     TextRuns runs;
-    std::size_t located;
     if (a.format == ArrayRef::Binary) {
       runs = a.el->text;
-      located = runs.empty() ? a.el->begin : runs[0].first;
     } else {
       if (a.offset > appended_.end - appended_.begin)
         src_.fail_at(a.el->begin, what(a) + ": offset " + std::to_string(a.offset) + " is beyond the end of the appended data (truncated file?)");
       runs.emplace_back(appended_.begin + std::size_t(a.offset), appended_.end);
-      located = runs[0].first;
     }
-    Base64Decoder b64(src_.data(), src_.name(), std::move(runs));
+    return Base64Decoder(src_.data(), src_.name(), std::move(runs));
+  }
+
+  /// The inflated bytes of a compressed binary array (inline or appended, raw or base64) of
+  /// `count` values; the header is checked against `count` before anything is allocated.
+  std::vector<unsigned char> compressed_bytes(const ArrayRef& a, std::uint64_t count) const {
+    const std::uint64_t want = count * std::uint64_t(info(a.type).size);
+    const std::string w = what(a);
+    const ArrayPlace place{src_, data_start(a), w};
+    std::vector<unsigned char> out;
+    auto inflate_from = [&](ByteReader& in) {
+      const CompressedHeader h = read_compressed_header(in, header_size_, swap_, want, place);
+      out.resize(std::size_t(want));
+      inflate_blocks(in, h, out.data(), place);
+    };
+    if (a.format == ArrayRef::AppendedData && appended_.raw) {
+      if (a.offset > appended_.end - appended_.begin)
+        src_.fail_at(a.el->begin, w + ": offset " + std::to_string(a.offset) + " is beyond the end of the appended data (truncated file?)");
+      RawBytes in(reinterpret_cast<const unsigned char*>(src_.data().data()) + place.at, appended_.end - place.at, place);
+      inflate_from(in);
+    } else {
+      Base64Decoder b64 = base64_decoder(a);
+      Base64Bytes in(b64, place);
+      inflate_from(in);
+    }
+    return out;
+  }
+
+  /// The decoded block of a base64 array, inline or appended, of `count` values.
+  std::vector<unsigned char> base64_bytes(const ArrayRef& a, std::uint64_t count) const {
+    Base64Decoder b64 = base64_decoder(a);
+    const std::size_t located = data_start(a);
     unsigned char header[8];
     b64.read(header_size_, header, what(a));
     const std::uint64_t nbytes = block_header(header);
@@ -641,6 +717,7 @@ class VtuReader {
   std::vector<Element> elements_;
   Appended appended_;
   bool swap_ = false;
+  bool compressed_ = false;  // binary arrays are zlib-compressed (vtu_zlib.h)
   std::size_t header_size_ = 4;  // VTK's default header type is UInt32
 };
 

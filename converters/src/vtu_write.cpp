@@ -11,6 +11,7 @@
 #include <charconv>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <system_error>
@@ -25,6 +26,8 @@
 #include "mesh_writable.h"
 #include "output_buffer.h"
 #include "vtu_common.h"
+#include "vtu_zlib.h"
+#include "write_progress.h"
 
 namespace dfn::io {
 
@@ -38,31 +41,6 @@ static_assert(sizeof(int) == 4, "cell_physical and cell_entity are written as In
 
 constexpr const char* kByteOrder =
     std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian";
-
-// Progress by values written, reported every 2 %.
-class Progress {
- public:
-  Progress(std::uint64_t total_units, const std::function<void(double)>& callback)
-      : total_(std::max<std::uint64_t>(total_units, 1)), callback_(callback) {
-    step_ = std::max<std::uint64_t>(total_ / 50, 1);
-    next_ = step_;
-  }
-
-  void advance(std::uint64_t units) {
-    done_ += units;
-    if (callback_ && done_ >= next_) {
-      callback_(std::min(1.0, double(done_) / double(total_)));
-      next_ = (done_ / step_ + 1) * step_;
-    }
-  }
-  void finish() {
-    if (callback_) callback_(1.0);
-  }
-
- private:
-  std::uint64_t total_, step_, next_, done_ = 0;
-  const std::function<void(double)>& callback_;
-};
 
 // One DataArray to write: either contiguous native data or a function that fills a range.
 struct OutArray {
@@ -175,6 +153,13 @@ void check_vtu_writable(const Mesh& m) {
       reject_unwritable(kFormat, "physical group " + quoted(g.name) + " has dimension " + std::to_string(g.dim));
 }
 
+void check_vtu_options(const VtuWriteOptions& o) {
+  if (o.compression == VtuCompression::Zlib && o.encoding == VtuEncoding::Ascii)
+    throw InputError("zlib compression applies to binary .vtu data (appended raw or base64), not to ASCII");
+  if (o.compression_level < 1 || o.compression_level > 9)
+    throw InputError("zlib compression level " + std::to_string(o.compression_level) + " is not in 1..9");
+}
+
 std::vector<OutArray> point_data_arrays(const Mesh& m) {
   std::vector<OutArray> a;
   if (!m.node_tags.empty()) a.push_back({"node_tag", Scalar::Int64, 1, m.node_tags.size(), m.node_tags.data(), {}});
@@ -242,6 +227,7 @@ class VtuWriter {
   VtuWriter(const Mesh& m, std::ostream& out, const VtuWriteOptions& opt) : m_(m), os_(out), opt_(opt) {}
 
   void run() {
+    check_vtu_options(opt_);
     check_vtu_writable(m_);
     DFN_PRECONDITION(m_.is_valid(), "write_vtu takes a valid mesh (Mesh::is_valid)");
     const std::vector<OutArray> pd = point_data_arrays(m_), cd = cell_data_arrays(m_), cells = cells_arrays(m_);
@@ -252,6 +238,14 @@ class VtuWriter {
     OutputBuffer out(&os_, "write failed (vtu output stream)");
     Progress progress(total, opt_.progress);
     scratch_.resize(kChunk * 8);
+    if (zlib() && opt_.encoding == VtuEncoding::AppendedRaw) {
+      // The offsets in the XML need the compressed sizes: every array is compressed first,
+      // in the order of the appended data (held in memory: a fraction of the mesh).
+      for (const auto* group : {&pd, &cd})
+        for (const OutArray& a : *group) compressed_.push_back(compress(a, progress));
+      compressed_.push_back(compress(pts, progress));
+      for (const OutArray& a : cells) compressed_.push_back(compress(a, progress));
+    }
 
     out.put(header());
     section(out, progress, "PointData", pd);
@@ -264,10 +258,17 @@ class VtuWriter {
       // One '_', then per array an 8-byte size and the bytes; a newline before the closing tag
       // (meshio strips exactly one trailing line).
       out.put("  <AppendedData encoding=\"raw\">\n   _");
-      for (const auto* group : {&pd, &cd})
-        for (const OutArray& a : *group) raw_block(out, progress, a);
-      raw_block(out, progress, pts);
-      for (const OutArray& a : cells) raw_block(out, progress, a);
+      if (zlib()) {
+        for (const Compressed& c : compressed_) {
+          for (std::uint64_t v : c.header) out.raw(v);
+          out.bytes(c.blocks.data(), c.blocks.size());
+        }
+      } else {
+        for (const auto* group : {&pd, &cd})
+          for (const OutArray& a : *group) raw_block(out, progress, a);
+        raw_block(out, progress, pts);
+        for (const OutArray& a : cells) raw_block(out, progress, a);
+      }
       out.put("\n  </AppendedData>\n");
     }
     out.put("</VTKFile>\n");
@@ -282,7 +283,9 @@ class VtuWriter {
     h += "<?xml version=\"1.0\"?>\n";
     h += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"";
     h += kByteOrder;
-    h += "\" header_type=\"UInt64\">\n  <UnstructuredGrid>\n";
+    h += "\" header_type=\"UInt64\"";
+    if (zlib()) h += " compressor=\"vtkZLibDataCompressor\"";
+    h += ">\n  <UnstructuredGrid>\n";
     if (!m_.physical_groups.empty()) {
       // meshio's field_data convention for physical groups: name -> (tag, dim).
       h += "    <FieldData>\n";
@@ -312,12 +315,24 @@ class VtuWriter {
     switch (opt_.encoding) {
       case VtuEncoding::AppendedRaw:
         t += " format=\"appended\" offset=\"" + std::to_string(appended_offset_) + "\"/>\n";
-        appended_offset_ += 8 + a.bytes();
+        appended_offset_ += zlib() ? compressed_[appended_index_++].bytes() : 8 + a.bytes();
         out.put(t);
         return;
       case VtuEncoding::Base64: {
         t += " format=\"binary\">\n";
         out.put(t);
+        if (zlib()) {
+          // The header and the blocks encoded apart, as VTK does.
+          const Compressed c = compress(a, progress);
+          Base64Encoder head(out);
+          head.add(reinterpret_cast<const unsigned char*>(c.header.data()), c.header.size() * sizeof(std::uint64_t));
+          head.finish();
+          Base64Encoder body(out);
+          body.add(c.blocks.data(), c.blocks.size());
+          body.finish();
+          out.put("\n        </DataArray>\n");
+          return;
+        }
         Base64Encoder enc(out);
         const std::uint64_t header = a.bytes();
         enc.add(reinterpret_cast<const unsigned char*>(&header), sizeof header);
@@ -349,11 +364,34 @@ class VtuWriter {
     });
   }
 
+  // An array compressed (vtu_zlib.h): its header (UInt64 values) and its blocks.
+  struct Compressed {
+    std::vector<std::uint64_t> header;
+    std::vector<unsigned char> blocks;
+    std::uint64_t bytes() const { return header.size() * sizeof(std::uint64_t) + blocks.size(); }
+  };
+
+  bool zlib() const { return opt_.compression == VtuCompression::Zlib; }
+
+  Compressed compress(const OutArray& a, Progress& progress) {
+    if (!compressor_) compressor_ = std::make_unique<BlockCompressor>(opt_.compression_level);
+    for_each_chunk(a, scratch_, [&](const unsigned char* p, std::size_t count) {
+      compressor_->add(p, count * std::size_t(info(a.type).size));
+      progress.advance(count);
+    });
+    Compressed c;
+    compressor_->finish(c.header, c.blocks);
+    return c;
+  }
+
   const Mesh& m_;
   std::ostream& os_;
   const VtuWriteOptions& opt_;
   std::uint64_t appended_offset_ = 0;
   std::vector<unsigned char> scratch_;
+  std::unique_ptr<BlockCompressor> compressor_;
+  std::vector<Compressed> compressed_;  // appended raw data: every array, in file order
+  std::size_t appended_index_ = 0;
 };
 
 }  // namespace
@@ -363,7 +401,8 @@ void write_vtu(const Mesh& mesh, std::ostream& out, const VtuWriteOptions& optio
 }
 
 void write_vtu(const Mesh& mesh, const std::string& path, const VtuWriteOptions& options) {
-  check_vtu_writable(mesh);  // before creating any file
+  check_vtu_options(options);  // before creating any file
+  check_vtu_writable(mesh);
   AtomicOutputFile file(path);
   try {
     write_vtu(mesh, file.stream(), options);

@@ -5,7 +5,7 @@ The reference mesh below is the one tests/test_vtu.cpp builds as reference_mesh(
 of every first-order type, node order Gmsh's (meshio's), with tags and the cell fields dfnkit
 writes. Files:
   meshio_ascii.vtu, meshio_binary_uint32.vtu, meshio_binary_uint64.vtu  written by meshio
-  meshio_zlib.vtu                      meshio's default (zlib-compressed): must be refused
+  meshio_zlib.vtu                      meshio's default (zlib-compressed, UInt32 headers)
   vtk_appended_base64.vtu              appended base64, header and data encoded apart (VTK)
   big_endian_raw.vtu                   BigEndian, UInt32 headers, raw appended, Float32 points
   paraview_ascii.vtu                   ASCII with comments, InformationKey children, no header_type

@@ -49,9 +49,19 @@ enum class VtuEncoding {
   Ascii,        ///< inline `format="ascii"`: human-readable, exact (shortest round-trip digits)
 };
 
+/// Whether binary arrays are compressed (VTK's `compressor` attribute).
+enum class VtuCompression {
+  None,  ///< no compressor: the fastest to write and read (the default)
+  Zlib,  ///< vtkZLibDataCompressor: blocks of 32 KiB deflated apart (VTK's and meshio's layout)
+};
+
 /// Options of write_vtu.
 struct VtuWriteOptions {
   VtuEncoding encoding = VtuEncoding::AppendedRaw;
+  /// Zlib applies to AppendedRaw and Base64; with Ascii it is refused (InputError).
+  VtuCompression compression = VtuCompression::None;
+  /// zlib's level, 1 (fastest) to 9 (smallest).
+  int compression_level = 6;
   /// Called with the fraction written so far, in [0, 1], every few percent and at the end.
   /// May throw to cancel the write (the target file is then left untouched).
   std::function<void(double)> progress;
