@@ -31,3 +31,9 @@ target_compile_options(random_survey PRIVATE -Wall -Wextra)
 add_executable(generate_bench generate_bench.cpp)
 target_link_libraries(generate_bench PRIVATE dfnkit::generator benchmark::benchmark)
 target_compile_options(generate_bench PRIVATE -Wall -Wextra)
+
+# Time and size of .vtu without and with zlib compression, and of legacy .vtk
+# (docs/benchmarks.md, "VTU compression").
+add_executable(vtu_compression vtu_compression.cpp)
+target_link_libraries(vtu_compression PRIVATE dfnkit::converters)
+target_compile_options(vtu_compression PRIVATE -Wall -Wextra)

@@ -69,7 +69,7 @@ target_compile_definitions(test_dfnconvert PRIVATE DFNCONVERT="$<TARGET_FILE:dfn
 add_dependencies(test_dfnconvert dfnconvert)
 catch_discover_tests(test_dfnconvert TEST_PREFIX "dfnconvert: ")
 # More command-line tests, one file per concern (support/run_dfnconvert.h runs the tool).
-foreach(_cli outputs inputs discovery)
+foreach(_cli outputs inputs discovery vtk)
   add_executable(test_dfnconvert_${_cli} test_dfnconvert_${_cli}.cpp $<TARGET_OBJECTS:dfnkit_test_main>)
   target_link_libraries(test_dfnconvert_${_cli} PRIVATE Catch2::Catch2)
   target_include_directories(test_dfnconvert_${_cli} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -123,7 +123,7 @@ TEST_CASE("legacy: what a legacy file cannot hold is refused before any file is 
   CHECK_FALSE(fs::exists(path));
 }
 
-TEST_CASE("legacy: chosen by the .vtk extension and --format vtk; detected as legacy and refused as input") {
+TEST_CASE("legacy: chosen by the .vtk extension and --format vtk, detected as legacy and refused as input") {
   CHECK(format_from_extension("a/b.VTK") == MeshFormat::VtkLegacy);
   CHECK(parse_mesh_format("vtk") == MeshFormat::VtkLegacy);
   const Mesh m = reference_mesh();

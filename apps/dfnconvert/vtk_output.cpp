@@ -6,8 +6,9 @@ namespace dfnconvert {
 CLI::Option* add_vtu_compression_option(CLI::App& command, std::string& value) {
   return command
       .add_option("--vtu-compression", value,
-                  "Compression of binary .vtu data: none (default: fastest, about 3x larger) or zlib "
-                  "(vtkZLibDataCompressor, as ParaView and meshio write by default)")
+                  "Compression of binary .vtu data: none (default: the fastest) or zlib (6 to 8 times smaller, "
+                  "3.5 to 5 times slower to write; "
+                  "vtkZLibDataCompressor, as ParaView and meshio write by default)")
       ->check(CLI::IsMember({"none", "zlib"}));
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 /// \file vtu.h
 /// VTK XML unstructured grids (.vtu): the format ParaView and VisIt open, written fast (raw
-/// appended binary by default) and read from what VTK, ParaView and meshio write.
+/// appended binary, uncompressed, by default; zlib on request) and read from what VTK,
+/// ParaView and meshio write.
 ///
 /// Arrays dfnkit writes, and reads back for an exact round trip:
 ///
@@ -31,7 +32,11 @@
 /// "gmsh:geometrical" are accepted for physical and entity); other arrays are ignored.
 /// A coarse_id array that is -1 everywhere reads as an empty Mesh::cell_coarse_id (the same
 /// meaning). `dim` is not read back: the dimension follows from the cell type.
-/// Not read (ParseError that says so): compressed files, cell types other than mesh.h's.
+/// zlib-compressed files (compressor="vtkZLibDataCompressor", vtu_zlib.h's layout) are read
+/// in all those encodings; every size their headers give is checked against the data
+/// present before anything is allocated.
+/// Not read (ParseError that says so): other compressors (LZ4, LZMA), cell types other than
+/// mesh.h's.
 
 #include <functional>
 #include <iosfwd>
@@ -61,7 +66,7 @@ struct VtuWriteOptions {
   /// Zlib applies to AppendedRaw and Base64; with Ascii it is refused (InputError).
   VtuCompression compression = VtuCompression::None;
   /// zlib's level, 1 (fastest) to 9 (smallest).
-  int compression_level = 6;
+  int compression_level = 1;
   /// Called with the fraction written so far, in [0, 1], every few percent and at the end.
   /// May throw to cancel the write (the target file is then left untouched).
   std::function<void(double)> progress;
