@@ -8,7 +8,7 @@ namespace dfnconvert {
 
 CLI::App* add_convert_command(CLI::App& app, ConvertCommandLine& cli) {
   auto* convert = app.add_subcommand("convert", "Convert a mesh between .msh 2.2/4.1, .vtu and Exodus II, or to legacy .vtk");
-  convert->add_option("IN", cli.in, "Input mesh (.msh 2.2 or 4.1, ASCII or binary; .vtu; .exo); format detected from its content")
+  convert->add_option("IN", cli.in, "Input mesh (.msh 2.2 or 4.1, ASCII or binary; .vtu, uncompressed or zlib; .exo); format detected from its content")
       ->required()
       ->check(CLI::ExistingFile);
   convert->add_option("OUT", cli.out, "Output mesh; - for standard output (.msh 4.1 unless --format)")->required();
