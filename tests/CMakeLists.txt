@@ -41,7 +41,7 @@ find_program(DFNKIT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 # Gmsh's SICN against python3-gmsh.
 target_compile_definitions(test_quality PRIVATE DFNKIT_PYTHON="${DFNKIT_PYTHON}"
                            DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
-foreach(module mesh msh vtu exodus fracture_list fracture_cleanup output_files fracture_dfnworks box polygon_area)
+foreach(module mesh msh vtu vtu_zlib vtk_legacy exodus fracture_list fracture_cleanup output_files fracture_dfnworks box polygon_area)
   dfnkit_add_test(${module} dfnkit::converters)
   target_compile_definitions(test_${module} PRIVATE DFNKIT_PYTHON="${DFNKIT_PYTHON}"
                              DFNKIT_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch")
@@ -69,7 +69,7 @@ target_compile_definitions(test_dfnconvert PRIVATE DFNCONVERT="$<TARGET_FILE:dfn
 add_dependencies(test_dfnconvert dfnconvert)
 catch_discover_tests(test_dfnconvert TEST_PREFIX "dfnconvert: ")
 # More command-line tests, one file per concern (support/run_dfnconvert.h runs the tool).
-foreach(_cli outputs inputs discovery report)
+foreach(_cli outputs inputs discovery report vtk)
   add_executable(test_dfnconvert_${_cli} test_dfnconvert_${_cli}.cpp $<TARGET_OBJECTS:dfnkit_test_main>)
   target_link_libraries(test_dfnconvert_${_cli} PRIVATE Catch2::Catch2)
   target_include_directories(test_dfnconvert_${_cli} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -105,6 +105,13 @@ if(TARGET dfnkit::mesher)
            COMMAND ${DFNKIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/exodus_sets.py $<TARGET_FILE:dfnconvert>
                    ${DFNKIT_TEST_DATA} ${CMAKE_CURRENT_BINARY_DIR}/scratch/exodus_py)
   set_tests_properties("${_exo_py}" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # VTK's own readers (ParaView's) on the .vtu (uncompressed, zlib) and .vtk (ASCII, BINARY)
+  # that dfnconvert writes, against meshio's reading of the .msh (exit 77: skipped).
+  set(_vtk_py "vtk_readers: VTK's XML and legacy readers read dfnconvert's .vtu and .vtk as meshio reads its .msh")
+  add_test(NAME "${_vtk_py}"
+           COMMAND ${DFNKIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/vtk_readers.py $<TARGET_FILE:dfnconvert>
+                   ${DFNKIT_TEST_DATA} ${CMAKE_CURRENT_BINARY_DIR}/scratch/vtk_py)
+  set_tests_properties("${_vtk_py}" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 # The HTML report: its builder on meshes of the mesher, and the page rendered by headless
 # Chromium (exit 77, skipped, only when chromium is not installed; CI installs it).
