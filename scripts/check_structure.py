@@ -5,7 +5,9 @@
 - the kernel includes nothing of dfnkit above it; the mesh model only the kernel; the
   converters (I/O) and the mesher never include each other; the generator sees only the
   model and the kernel; nothing includes apps/;
-- no tracked file refers to the team folder beside the checkout (a user's clone has none).
+- no tracked file refers to the team folder beside the checkout (a user's clone has none);
+- no Catch2 test name holds a ';' (catch_discover_tests splits names there, and ctest would
+  then run a filter that matches nothing and count it as passed).
 
 Function extents come from Universal Ctags (Debian: universal-ctags). Prints one line per
 problem and exits 1 when there is any.
@@ -76,6 +78,14 @@ def main():
         for n, line in enumerate(text.splitlines(), 1):
             if BESIDE.search(line):
                 problems.append(f"{f}:{n}: refers to a folder beside the repository (it must stand alone)")
+    for f in files:
+        if not (f.startswith("tests/") and f.endswith(".cpp")):
+            continue
+        with open(os.path.join(repo, f), encoding="utf-8", errors="replace") as fh:
+            for n, line in enumerate(fh, 1):
+                m = re.match(r'\s*TEST_CASE\("([^"]*)"', line)
+                if m and ";" in m.group(1):
+                    problems.append(f"{f}:{n}: test name holds ';' (ctest would run none of it)")
     for p in problems:
         print(p)
     print(f"check_structure: {len(sources)} source files, {len(problems)} problems")

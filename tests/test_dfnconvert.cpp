@@ -415,7 +415,7 @@ std::vector<long> surface_triangles(const std::string& stats) {
 }
 }  // namespace
 
-TEST_CASE("dfnconvert mesh: CSV fractures default to recovered; Berre case 3 keeps all 8") {
+TEST_CASE("dfnconvert mesh: CSV fractures default to recovered, and Berre case 3 keeps all 8") {
   const fs::path d = scratch() / "mesh_keep";
   fs::create_directories(d);
   const std::string csv = std::string(DFNKIT_TEST_DATA) + "/berre2021/csv/case3.csv";

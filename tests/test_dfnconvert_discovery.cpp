@@ -45,7 +45,7 @@ TEST_CASE("dfnconvert info summarises a mesh: cells by type, groups with sizes, 
   CHECK(run("info /nonexistent.msh").code == 2);
 }
 
-TEST_CASE("dfnconvert -q prints no summary, -v every stage; a batch log gets one line per stage") {
+TEST_CASE("dfnconvert -q prints no summary, -v every stage, and a batch log gets one line per stage") {
   const fs::path d = scratch("verbosity");
   const std::string args = "mesh --fractures " + kSource + "/examples/two_fractures.csv --cells 3,3,3 -o " + q(d / "m.msh");
   // Here stderr is a pipe, not a terminal: stage lines with the seconds since the start.

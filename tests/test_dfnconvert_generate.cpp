@@ -39,7 +39,7 @@ TEST_CASE("generate: --help shows the options a dfnWorks user looks for, with ex
   CHECK_THAT(run("--help").out, Catch::Contains("generate"));
 }
 
-TEST_CASE("generate: the same seed writes the same bytes, another seed others; the CSV reads back") {
+TEST_CASE("generate: the same seed writes the same bytes, another seed others, and the CSV reads back") {
   const fs::path d = scratch();
   const std::string a = (d / "a.csv").string(), b = (d / "b.csv").string(), c = (d / "c.csv").string();
   const std::string common = " --domain 0,0,0,2,2,2 --min-distance 0.01 " + kFamily + " --quiet";

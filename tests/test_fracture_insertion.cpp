@@ -802,7 +802,7 @@ void split_at_midpoint(SkeletonMesh& sk, Index r) {
   }
 }
 
-TEST_CASE("a rolled back transaction leaves the skeleton as it was; the same changes then give the same") {
+TEST_CASE("a rolled back transaction leaves the skeleton as it was, and the same changes then give the same") {
   for (auto type : {io::CellType::Hexahedron, io::CellType::Prism}) {
     INFO(int(type));
     SkeletonMesh sk = box_skeleton(type, 3, 2, 2);

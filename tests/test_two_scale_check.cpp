@@ -675,7 +675,7 @@ Mesh star_with_flat_tetrahedron(double h) {
 
 }  // namespace
 
-TEST_CASE("a flattened tetrahedron is near-degenerate; a thin one is not") {
+TEST_CASE("a flattened tetrahedron is near-degenerate, a thin one is not") {
   TwoScaleCheckOptions o;  // the mesh alone (--two-scale)
   const TwoScaleCheckReport flat = check_two_scale_mesh(star_with_flat_tetrahedron(1e-15), o);
   INFO(format_report(flat));
