@@ -13,6 +13,8 @@ packages=(
   catch2 librapidcheck-dev libbenchmark-dev
   # independent readers our files are checked against
   gmsh python3-gmsh python3-meshio python3-numpy python3-netcdf4 netcdf-bin
+  # the Python package (python/): pybind11, pip/setuptools for `pip install --no-build-isolation .`, pytest
+  python3-dev pybind11-dev python3-pybind11 python3-setuptools python3-wheel python3-pip python3-pytest
   # the layout check (scripts/check_structure.py) reads function extents with ctags
   universal-ctags
 )

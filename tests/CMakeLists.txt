@@ -155,3 +155,16 @@ target_compile_definitions(test_dfnconvert_generate PRIVATE DFNCONVERT="$<TARGET
                            DFNKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_dfnconvert_generate dfnconvert)
 catch_discover_tests(test_dfnconvert_generate TEST_PREFIX "dfnconvert: ")
+
+# The Python package (python/, docs/python.md): pytest over the build tree's package, with
+# Debian's python3-pytest, meshio and NumPy.
+if(TARGET _dfnkit)
+  foreach(_py zero_copy meshio_roundtrip porepy_workflow errors generate)
+    add_test(NAME "python: ${_py}"
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${_py}.py)
+    set_tests_properties("python: ${_py}" PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;DFNKIT_TEST_DATA=${DFNKIT_TEST_DATA};DFNCONVERT=$<TARGET_FILE:dfnconvert>"
+      TIMEOUT 300)
+  endforeach()
+endif()

@@ -186,7 +186,7 @@ json family_spec_object(const std::string& spec) {
   return o;
 }
 
-dfn::generator::GeneratorParameters read_generator_file(const std::string& path) {
+nlohmann::json read_generator_json(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot read the file");
   json root;
@@ -195,31 +195,39 @@ dfn::generator::GeneratorParameters read_generator_file(const std::string& path)
   } catch (const json::exception& e) {
     fail(path, std::string("not JSON: ") + e.what());
   }
-  if (!root.is_object()) fail(path, "the top level must be an object {...}");
+  return root;
+}
+
+dfn::generator::GeneratorParameters generator_parameters_from_json(const json& root, const std::string& where) {
+  if (!root.is_object()) fail(where, "the top level must be an object {...}");
   static const std::set<std::string> known = {"domain", "seed", "min_distance", "h", "max_attempts",
                                               "max_fractures", "limit", "families"};
   for (const auto& [key, value] : root.items())
-    if (!known.count(key)) fail(path, "unknown key \"" + key + "\"");
+    if (!known.count(key)) fail(where, "unknown key \"" + key + "\"");
   dfn::generator::GeneratorParameters p;
-  if (root.contains("domain")) p.domain = box_from_json(root["domain"], path + ": domain");
+  if (root.contains("domain")) p.domain = box_from_json(root["domain"], where + ": domain");
   if (root.contains("seed")) {
-    if (!root["seed"].is_number_unsigned()) fail(path, "seed must be a whole number >= 0");
+    if (!root["seed"].is_number_unsigned()) fail(where, "seed must be a whole number >= 0");
     p.seed = root["seed"].get<std::uint64_t>();
   }
-  if (const char* k = which(root, {"min_distance", "h"})) p.rejection.min_distance = number(root, k, path);
-  if (root.contains("max_attempts")) p.max_attempts_per_fracture = whole(root, "max_attempts", path, 1, 1e9);
-  if (root.contains("max_fractures")) p.max_fractures = whole(root, "max_fractures", path, 0, dfn::kMaxFractureIndex);
+  if (const char* k = which(root, {"min_distance", "h"})) p.rejection.min_distance = number(root, k, where);
+  if (root.contains("max_attempts")) p.max_attempts_per_fracture = whole(root, "max_attempts", where, 1, 1e9);
+  if (root.contains("max_fractures")) p.max_fractures = whole(root, "max_fractures", where, 0, dfn::kMaxFractureIndex);
   if (root.contains("limit")) {
-    const auto l = dfn::parse_fracture_limit(text(root, "limit", path));
-    if (!l) fail(path, "limit must be recovered, extended or truncated");
+    const auto l = dfn::parse_fracture_limit(text(root, "limit", where));
+    if (!l) fail(where, "limit must be recovered, extended or truncated");
     p.limit = *l;
   }
   if (root.contains("families")) {
-    if (!root["families"].is_array()) fail(path, "families must be an array [...]");
+    if (!root["families"].is_array()) fail(where, "families must be an array [...]");
     for (std::size_t k = 0; k < root["families"].size(); ++k)
-      p.families.push_back(family_from_json(root["families"][k], path + ": families[" + std::to_string(k) + "]"));
+      p.families.push_back(family_from_json(root["families"][k], where + ": families[" + std::to_string(k) + "]"));
   }
   return p;
+}
+
+dfn::generator::GeneratorParameters read_generator_file(const std::string& path) {
+  return generator_parameters_from_json(read_generator_json(path), path);
 }
 
 }  // namespace dfnconvert

@@ -14,6 +14,13 @@ namespace dfnconvert {
 /// "limit", "families": [...]}. Throws kernel::InputError naming the file and the key.
 dfn::generator::GeneratorParameters read_generator_file(const std::string& path);
 
+/// A parameter file's text as JSON (comments allowed). Throws kernel::InputError naming the file.
+nlohmann::json read_generator_json(const std::string& path);
+
+/// The parameters from a parameter file's JSON object; `where` names it in messages (the
+/// Python package's dfnkit.generate builds the object from its arguments).
+dfn::generator::GeneratorParameters generator_parameters_from_json(const nlohmann::json& root, const std::string& where);
+
 /// A family from its JSON object (the keys of a "families" entry); `where` names it.
 dfn::generator::FamilySpec family_from_json(const nlohmann::json& object, const std::string& where);
 
