@@ -82,3 +82,22 @@ def test_as_a_file_it_gives_the_same_mesh(m, data_dir):
                             cell_type="tet", tol_dist=0.1, tol_angle=0.1)
     assert np.array_equal(from_file.points, m.points)
     assert np.array_equal(from_file.cell_nodes, m.cell_nodes)
+
+
+def test_check_fails_against_other_fractures(m, case2):
+    _, polygons = case2
+    n = np.cross(polygons[4][1] - polygons[4][0], polygons[4][2] - polygons[4][0])
+    moved = [p - 0.4 * n / np.linalg.norm(n) if k == 4 else p for k, p in enumerate(polygons)]  # off its plane
+    report = dfnkit.check(m, fractures=moved)  # the mesh's tolerances: 0.1 and its TolAngle allowance
+    assert not report.ok and not report
+    assert report.problems and "FAILED" in report.text
+    bad = [f for f in report.two_scale["fractures"] if not f["ok"]]
+    assert [f["index"] for f in bad] == [4]
+
+
+def test_progress_lines(case2):
+    domain, polygons = case2
+    lines = []
+    dfnkit.mesh(box=domain, cells=2, cell_type="tet", fractures=polygons[:2], tol_dist=0.1, tol_angle=0.1,
+                progress=lines.append)
+    assert any("fracture" in line for line in lines), lines
