@@ -3,7 +3,7 @@ import os
 import warnings as _warnings
 
 from . import _dfnkit
-from ._fractures import as_fractures
+from ._fractures import Fractures, as_fractures
 from ._mesh import Mesh, read
 
 
@@ -18,12 +18,8 @@ def _triple(value, name):
         return (value, value, value)
     value = tuple(int(v) for v in value)
     if len(value) != 3:
-        raise InputError_("%s: expected three counts (nx, ny, nz), got %d" % (name, len(value)))
+        raise _dfnkit.InputError("%s: expected three counts (nx, ny, nz), got %d" % (name, len(value)))
     return value
-
-
-def InputError_(message):
-    return _dfnkit.InputError(message)
 
 
 def mesh(fractures=None, box=None, cells=None, cell_type="hex", coarse=None, pre_refine=0, limit=None,
@@ -39,13 +35,12 @@ def mesh(fractures=None, box=None, cells=None, cell_type="hex", coarse=None, pre
     if box is not None:
         box = tuple(float(x) for x in box)
         if len(box) != 6:
-            raise InputError_("box: expected six numbers (x0, y0, z0, x1, y1, z1), got %d" % len(box))
+            raise _dfnkit.InputError("box: expected six numbers (x0, y0, z0, x1, y1, z1), got %d" % len(box))
     coarse_path = "" if coarse is None else os.fspath(coarse)
     result, coarse_mesh, used = _dfnkit.mesh(
         fr._h if fr is not None else None, box, _triple(cells, "cells"), cell_type, coarse_path, int(pre_refine),
         limit or "", tol_dist, tol_angle, min_dihedral, names, quality, optimize, optimize_passes, optimize_gamma,
         allow_partial, allow_no_fractures, progress)
-    from ._fractures import Fractures
     m = Mesh(result, coarse=Mesh(coarse_mesh), fractures=Fractures(used),
              parameters={"tol_dist": tol_dist, "tol_angle": tol_angle, "names": names, "limit": limit})
     if warn:

@@ -60,6 +60,10 @@ def test_the_check_errors_of_the_mesh_command(dfnconvert, tmp_path):
         dfnkit.mesh(box=(0, 0, 0, 1, 1, 1), fractures=csv, limit="clipped")
     with pytest.raises(dfnkit.InputError, match="cells"):
         dfnkit.mesh(box=(0, 0, 0, 1, 1, 1), fractures=csv, cells=(4294967298, 2, 2))
+    with pytest.raises(dfnkit.InputError, match="cells: expected three counts"):
+        dfnkit.mesh(box=(0, 0, 0, 1, 1, 1), fractures=csv, cells=(2, 2))
+    with pytest.raises(dfnkit.InputError, match="box: expected six numbers"):
+        dfnkit.mesh(box=(0, 0, 0, 1, 1), fractures=csv)
 
 
 def test_a_fracture_outside_the_domain_is_refused_unless_partial_is_allowed(dfnconvert, tmp_path):
