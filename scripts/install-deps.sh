@@ -19,6 +19,8 @@ packages=(
   chromium
   # VTK's own readers (the ones ParaView uses) for our .vtu and .vtk
   python3-vtk9
+  # the Python package (python/): pybind11, pip/setuptools for `pip install --no-build-isolation .`, pytest
+  python3-dev pybind11-dev python3-pybind11 python3-setuptools python3-wheel python3-pip python3-pytest
   # the layout check (scripts/check_structure.py) reads function extents with ctags
   universal-ctags
 )
