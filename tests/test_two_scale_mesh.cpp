@@ -143,6 +143,19 @@ TEST_CASE("stats are JSON with the stages, counts and the quality histogram") {
   CHECK(total == r.stats.tetrahedra);
 }
 
+TEST_CASE("stats report the peak memory after each step, never decreasing, holding the mesh") {
+  const io::Mesh coarse = box(io::CellType::Tetrahedron, 12, 12, 12);
+  io::FractureList list;
+  list.fractures.push_back(spec(0, {{-0.5, -0.5, 0.265}, {1.5, -0.5, 0.365}, {1.5, 1.5, 0.405}, {-0.5, 1.5, 0.305}}));
+  const auto r = build_two_scale_mesh(coarse, list);
+  const auto& pk = r.stats.peak_memory_bytes;
+  CHECK(pk[0] > 0);
+  for (std::size_t k = 1; k < pk.size(); ++k) CHECK(pk[k] >= pk[k - 1]);
+  // The output mesh's nodes and connectivity are resident at the end.
+  CHECK(pk.back() >= r.mesh.nodes.size() * sizeof(Point3) + r.mesh.cell_nodes.size() * sizeof(r.mesh.cell_nodes[0]));
+  CHECK_THAT(stats_to_json(r.stats), Catch::Contains("\"peak_memory_bytes\"") && Catch::Contains("\"peak\""));
+}
+
 #include <rapidcheck/catch.h>
 
 #include "support/random_fracture.h"

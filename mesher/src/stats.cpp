@@ -1,4 +1,6 @@
 // The quality of the fine mesh (Gmsh's gamma, as the thesis' tables) and the stats as JSON.
+#include <algorithm>
+
 #include "dfnkit/kernel/quality.h"
 #include "dfnkit/mesher/stats_json.h"
 #include "two_scale_steps.h"
@@ -152,6 +154,10 @@ Json stats_json(const TwoScaleStats& s) {
                   {"volumes", s.seconds_volumes},
                   {"quality_pass", s.seconds_quality},
                   {"output", s.seconds_output}};
+  const auto& pk = s.peak_memory_bytes;
+  j["peak_memory_bytes"] = {{"skeleton", pk[0]},     {"fractures", pk[1]},    {"intersections", pk[2]},
+                            {"volumes", pk[3]},      {"quality_pass", pk[4]}, {"output", pk[5]},
+                            {"peak", *std::max_element(pk.begin(), pk.end())}};
   j["coarse"] = to_json(static_cast<const SkeletonReport&>(s));
   j["polyhedra"] = to_json(static_cast<const VolumeReport&>(s));
   j["counts"] = to_json(static_cast<const OutputReport&>(s));

@@ -459,6 +459,16 @@ const char* triangulate_loop(SkeletonMesh& m, const Fracture& f, Index P, const 
   return nullptr;
 }
 
+// The region of P's shell that the loop bounds on the fracture, added to the cut's
+// incorporated faces, when there is one.
+bool incorporate_region(const SkeletonMesh& m, const Fracture& f, Index P, const std::vector<Index>& nodes,
+                        const std::vector<Index>& ribs, double tol_dist, PolyhedronCut& cut) {
+  std::vector<Index> region;
+  if (!try_region_incorporation(m, f, P, nodes, ribs, tol_dist, region)) return false;
+  cut.incorporated.insert(cut.incorporated.end(), region.begin(), region.end());
+  return true;
+}
+
 // One simple loop of P's cut: collapsed, incorporated, or triangulated into a piece (or the
 // cut's failure).
 void add_loop(SkeletonMesh& m, Fracture& f, Index P, Loop&& loop, Index first_new_node,
@@ -477,17 +487,13 @@ void add_loop(SkeletonMesh& m, Fracture& f, Index P, Loop&& loop, Index first_ne
   // The loop may bound faces of the shell that are on the fracture already (a coplanar
   // fracture's, a coarse face that others refined): when it runs through existing nodes
   // only, or when triangles over it would lie on existing faces, that region is the piece.
-  std::vector<Index> region;
-  auto incorporate_region = [&] {
-    if (!try_region_incorporation(m, f, P, nodes, ribs, options.tol_dist, region)) return false;
-    cut.incorporated.insert(cut.incorporated.end(), region.begin(), region.end());
-    return true;
-  };
   const bool existing_nodes = std::all_of(nodes.begin(), nodes.end(), [&](Index n) { return n < first_new_node; });
-  if (existing_nodes && incorporate_region()) return;
+  if (existing_nodes && incorporate_region(m, f, P, nodes, ribs, options.tol_dist, cut)) return;
   Triangles tris;
   if (const char* failure = triangulate_loop(m, f, P, nodes, ribs, first_new_node, shell, tris)) {
-    if (!existing_nodes && failure == kOverlapsExistingFace && incorporate_region()) return;
+    if (!existing_nodes && failure == kOverlapsExistingFace &&
+        incorporate_region(m, f, P, nodes, ribs, options.tol_dist, cut))
+      return;
     if (cut.failure.empty()) cut.failure = failure;
     return;
   }

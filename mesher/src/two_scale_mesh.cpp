@@ -3,6 +3,8 @@
 // loop (3.2-3.4).
 #include "dfnkit/mesher/two_scale_mesh.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -103,6 +105,17 @@ InsertionReport insert_fractures(const FractureList& list, TwoScaleState& state,
   return report;
 }
 
+namespace {
+
+// The process's peak resident set size so far, in bytes (Linux reports ru_maxrss in KiB).
+std::size_t peak_rss_bytes() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+  return std::size_t(usage.ru_maxrss) * 1024;
+}
+
+}  // namespace
+
 TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list, const Parameters& parameters) {
   TwoScaleResult result;
   TwoScaleStats& st = result.stats;
@@ -111,25 +124,31 @@ TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list
   report_progress(parameters, "skeleton");
   put(st, build_skeleton(coarse, state));
   st.seconds_skeleton = clock.lap();
+  st.peak_memory_bytes[0] = peak_rss_bytes();
   {
     InsertionReport inserted = insert_fractures(list, state, parameters);
     measure_fracture_areas(coarse, state, parameters, inserted);
     put(st, std::move(inserted));
   }
   st.seconds_fractures = clock.lap();
+  st.peak_memory_bytes[1] = peak_rss_bytes();
   report_progress(parameters, "intersections");
   put(st, find_intersections(state, parameters));
   st.seconds_intersections = clock.lap();
+  st.peak_memory_bytes[2] = peak_rss_bytes();
   report_progress(parameters, "volumes");
   put(st, mesh_volumes(state, parameters));
   st.seconds_volumes = clock.lap();
+  st.peak_memory_bytes[3] = peak_rss_bytes();
   if (parameters.optimize) report_progress(parameters, "quality");
   put(st, improve_quality(state, parameters));
   clock.lap();  // the step times itself (seconds_quality)
+  st.peak_memory_bytes[4] = peak_rss_bytes();
   report_progress(parameters, "output");
   put(st, build_output_groups(coarse, state, parameters));
   put(st, measure_quality(state));
   st.seconds_output = clock.lap();
+  st.peak_memory_bytes[5] = peak_rss_bytes();
   st.warnings = std::move(state.warnings);
   result.mesh = std::move(state.mesh);
   return result;

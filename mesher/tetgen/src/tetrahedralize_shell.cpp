@@ -298,9 +298,13 @@ void release_after_failure(tetgenmesh* m) {
 // The same way out serves two more failures of TetGen 1.5 seen on degenerate shells: a loop
 // that does not end (in recoversegments; a CPU-time limit, SIGVTALRM, bounds every run) and a
 // segmentation fault (in recoverboundary) inside its own pools.
-// CPU seconds one TetGen run may take. The shells are one polyhedron each (tens to a few
-// thousand triangles), which TetGen meshes in milliseconds; a run this long is stuck.
-constexpr int kTetgenCpuSeconds = 10;
+// CPU time one TetGen run may take: 1 s, and 1 ms more per shell triangle, at most 10 s.
+// The shells are one polyhedron each (tens to a few thousand triangles), which TetGen
+// meshes in milliseconds; a run this long is stuck (a stuck run cost the full 10 s before,
+// on shells of a few dozen triangles).
+long tetgen_cpu_microseconds(std::size_t triangles) {
+  return long(std::min<std::size_t>(10'000'000, 1'000'000 + 1'000 * triangles));
+}
 thread_local sigjmp_buf* abort_target = nullptr;
 thread_local volatile std::sig_atomic_t abort_signal = 0;
 extern "C" void jump_out_of_tetgen(int sig) {
@@ -318,7 +322,7 @@ std::vector<tetgenmesh*>& abandoned() {
 // a TetgenError that says so.
 class AbortTrap {
  public:
-  explicit AbortTrap(sigjmp_buf* target) {
+  AbortTrap(sigjmp_buf* target, long cpu_microseconds) {
     std::fflush(stdout);
     std::fflush(stderr);
     const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
@@ -338,7 +342,8 @@ class AbortTrap {
     abort_signal = 0;
     abort_target = target;
     itimerval limit{};
-    limit.it_value.tv_sec = kTetgenCpuSeconds;
+    limit.it_value.tv_sec = cpu_microseconds / 1'000'000;
+    limit.it_value.tv_usec = cpu_microseconds % 1'000'000;
     setitimer(ITIMER_VIRTUAL, &limit, &previous_timer_);
   }
   ~AbortTrap() {
@@ -430,7 +435,7 @@ TetgenOutput run_tetgen(const Shell& shell, const std::string& switches) {
     abandoned().reserve(abandoned().size() + 1);  // no allocation after an abort
     sigjmp_buf target;
     try {
-      const AbortTrap trap(&target);
+      const AbortTrap trap(&target, tetgen_cpu_microseconds(nt));
       if (sigsetjmp(target, 1) == 0) {
         run_tetgen_steps(*mesh, b, &in.io, &out);
       } else {
@@ -451,8 +456,8 @@ TetgenOutput run_tetgen(const Shell& shell, const std::string& switches) {
       const std::string shell_is = "shell of " + std::to_string(n) + " points, " + std::to_string(nt) +
                                    " triangles; switches \"" + switches + "\"";
       if (abort_signal == SIGVTALRM)
-        tetgen_fail(12, "TetGen ran past its limit of " + std::to_string(kTetgenCpuSeconds) +
-                            " CPU seconds (a degenerate " + shell_is + ")");
+        tetgen_fail(12, "TetGen ran past its limit of " + std::to_string(tetgen_cpu_microseconds(nt) / 1000) +
+                            " CPU milliseconds (a degenerate " + shell_is + ")");
       if (abort_signal == SIGSEGV)
         tetgen_fail(13, "TetGen crashed (segmentation fault) on a degenerate or self-intersecting " + shell_is);
       tetgen_fail(11, "TetGen stopped on an internal assertion (a degenerate or self-intersecting " + shell_is + ")");

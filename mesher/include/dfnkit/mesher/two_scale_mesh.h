@@ -128,6 +128,11 @@ struct TwoScaleStats : SkeletonReport,
   /// seconds_output covers build_output_groups and measure_quality.
   double seconds_skeleton = 0, seconds_fractures = 0, seconds_intersections = 0, seconds_volumes = 0,
          seconds_output = 0;
+  /// The process's peak resident memory (getrusage's ru_maxrss, in bytes) at the end of each
+  /// step: skeleton, fractures, intersections, volumes, quality pass, output. The peak only
+  /// grows, so the step that raised it is the first with the final value; it includes what
+  /// the process held before (the inputs read).
+  std::array<std::size_t, 6> peak_memory_bytes{};
   std::vector<std::string> warnings;
 };
 

@@ -119,7 +119,8 @@ class TetgenError : public kernel::Error {
   /// 4 input feature too small for its tolerance, 5 two facets too close, 10 input
   /// error; 11 when TetGen stopped on one of its internal assertions (which would abort the
   /// process: SIGABRT is caught while TetGen runs); 12 when a run went past its CPU-time
-  /// limit (10 s, SIGVTALRM; TetGen can loop forever on degenerate shells); 13 when TetGen
+  /// limit (1 s plus 1 ms per shell triangle, at most 10 s; SIGVTALRM; TetGen can loop
+  /// forever on degenerate shells); 13 when TetGen
   /// crashed (SIGSEGV caught while it runs); 0 when the exact check of the result
   /// failed. While TetGen runs, the process's stdout and stderr go to /dev/null (TetGen
   /// prints some diagnoses even when quiet, and the C library prints failed assertions).
