@@ -24,3 +24,14 @@ install(TARGETS dfnkit_generator EXPORT dfnkitTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# The generator's parameter file (JSON, dfnWorks-like keys), shared by `dfnconvert generate` and
+# the Python package's dfnkit.generate. A file format, so apart from the generator itself, and
+# internal (not installed). Licence: LGPL-3.0-or-later.
+find_package(nlohmann_json 3 REQUIRED)
+add_library(dfnkit_generator_json STATIC json/parameters_json.cpp)
+add_library(dfnkit::generator_json ALIAS dfnkit_generator_json)
+set_target_properties(dfnkit_generator_json PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(dfnkit_generator_json PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/json/include)
+target_link_libraries(dfnkit_generator_json PUBLIC dfnkit::generator nlohmann_json::nlohmann_json)
+target_compile_options(dfnkit_generator_json PRIVATE -Wall -Wextra)

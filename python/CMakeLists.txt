@@ -4,11 +4,9 @@
 # `pip install --no-build-isolation .` from the repository builds it through setup.py.
 find_package(nlohmann_json 3 REQUIRED)
 pybind11_add_module(_dfnkit MODULE
-  src/module.cpp src/py_mesh.cpp src/py_fractures.cpp src/py_mesher.cpp src/py_check.cpp
-  # the generator's parameter-file keys, shared with `dfnconvert generate`
-  ${PROJECT_SOURCE_DIR}/apps/dfnconvert/generate_parameters.cpp)
-target_include_directories(_dfnkit PRIVATE ${PROJECT_SOURCE_DIR}/apps/dfnconvert)
-target_link_libraries(_dfnkit PRIVATE dfnkit::converters dfnkit::mesher dfnkit::generator nlohmann_json::nlohmann_json)
+  src/module.cpp src/py_mesh.cpp src/py_fractures.cpp src/py_mesher.cpp src/py_check.cpp)
+target_link_libraries(_dfnkit PRIVATE dfnkit::converters dfnkit::mesher dfnkit::generator dfnkit::generator_json
+                                      nlohmann_json::nlohmann_json)
 target_compile_options(_dfnkit PRIVATE -Wall -Wextra)
 set(DFNKIT_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/dfnkit)
 set_target_properties(_dfnkit PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${DFNKIT_PYTHON_PACKAGE_DIR})

@@ -3,8 +3,8 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(dfnconvert dfnconvert.cpp common.cpp convert_command.cpp check_command.cpp mesh_command.cpp memory_estimate.cpp info_command.cpp report_command.cpp
-               generate_command.cpp generate_parameters.cpp fracture_format.cpp vtk_output.cpp)
-target_link_libraries(dfnconvert PRIVATE dfnkit::converters dfnkit::mesher dfnkit::generator CLI11::CLI11
+               generate_command.cpp fracture_format.cpp vtk_output.cpp)
+target_link_libraries(dfnconvert PRIVATE dfnkit::converters dfnkit::mesher dfnkit::generator dfnkit::generator_json CLI11::CLI11
                                          nlohmann_json::nlohmann_json)
 target_compile_definitions(dfnconvert PRIVATE DFNKIT_VERSION="${PROJECT_VERSION}")
 target_compile_options(dfnconvert PRIVATE -Wall -Wextra)

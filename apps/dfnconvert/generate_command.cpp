@@ -13,7 +13,7 @@
 #include "dfnkit/io/atomic_file.h"
 #include "dfnkit/io/box.h"
 #include "dfnkit/io/fracture_write.h"
-#include "generate_parameters.h"
+#include "dfnkit/generator/parameters_json.h"
 
 namespace dfnconvert {
 
@@ -50,9 +50,9 @@ dfn::Box domain_option(const std::string& text) {
 
 dfn::generator::GeneratorParameters generator_parameters(const GenerateCommandLine& cli) {
   dfn::generator::GeneratorParameters p;
-  if (!cli.params.empty()) p = read_generator_file(cli.params);
+  if (!cli.params.empty()) p = dfn::generator::read_generator_file(cli.params);
   for (std::size_t k = 0; k < cli.families.size(); ++k)
-    p.families.push_back(family_from_json(family_spec_object(cli.families[k]), "--family " + cli.families[k]));
+    p.families.push_back(dfn::generator::family_from_json(dfn::generator::family_spec_object(cli.families[k]), "--family " + cli.families[k]));
   if (!cli.domain.empty()) p.domain = domain_option(cli.domain);
   if (cli.seed) p.seed = *cli.seed;
   if (cli.min_distance >= 0) p.rejection.min_distance = cli.min_distance;

@@ -12,7 +12,7 @@
 #include "dfnkit/io/fracture_list.h"
 #include "dfnkit/io/fracture_write.h"
 #include "dfnkit/kernel/error.h"
-#include "generate_parameters.h"
+#include "dfnkit/generator/parameters_json.h"
 
 namespace dfnkit_python {
 namespace {
@@ -105,7 +105,7 @@ nlohmann::json report_json(const dfn::generator::GeneratorReport& r) {
 // The generator on a parameter file (may be empty) completed by `overrides` (the same keys,
 // as JSON text; its families are added after the file's, as `dfnconvert generate --family`).
 Handle generate(const std::string& params, const std::string& overrides) {
-  nlohmann::json root = params.empty() ? nlohmann::json::object() : dfnconvert::read_generator_json(params);
+  nlohmann::json root = params.empty() ? nlohmann::json::object() : dfn::generator::read_generator_json(params);
   const nlohmann::json extra = nlohmann::json::parse(overrides);
   if (!root.is_object()) throw dfn::kernel::InputError(params + ": the top level must be an object {...}");
   for (const auto& [key, value] : extra.items()) {
@@ -114,7 +114,7 @@ Handle generate(const std::string& params, const std::string& overrides) {
     else
       root[key] = value;
   }
-  const auto p = dfnconvert::generator_parameters_from_json(root, params.empty() ? "generate" : params);
+  const auto p = dfn::generator::generator_parameters_from_json(root, params.empty() ? "generate" : params);
   auto h = std::make_shared<FracturesHandle>();
   dfn::generator::GeneratedNetwork net;
   {

@@ -1,6 +1,6 @@
 #pragma once
 // The generator's parameter file (JSON, dfnWorks-like keys; docs/dfnconvert.md, "generate")
-// and the --family spec strings, read into dfn::generator::GeneratorParameters.
+// and the --family spec strings, read into GeneratorParameters.
 
 #include <string>
 
@@ -8,21 +8,21 @@
 
 #include "dfnkit/generator/parameters.h"
 
-namespace dfnconvert {
+namespace dfn::generator {
 
 /// Reads a parameter file: {"domain", "seed", "min_distance", "max_attempts", "max_fractures",
 /// "limit", "families": [...]}. Throws kernel::InputError naming the file and the key.
-dfn::generator::GeneratorParameters read_generator_file(const std::string& path);
+GeneratorParameters read_generator_file(const std::string& path);
 
 /// A parameter file's text as JSON (comments allowed). Throws kernel::InputError naming the file.
 nlohmann::json read_generator_json(const std::string& path);
 
 /// The parameters from a parameter file's JSON object; `where` names it in messages (the
 /// Python package's dfnkit.generate builds the object from its arguments).
-dfn::generator::GeneratorParameters generator_parameters_from_json(const nlohmann::json& root, const std::string& where);
+GeneratorParameters generator_parameters_from_json(const nlohmann::json& root, const std::string& where);
 
 /// A family from its JSON object (the keys of a "families" entry); `where` names it.
-dfn::generator::FamilySpec family_from_json(const nlohmann::json& object, const std::string& where);
+FamilySpec family_from_json(const nlohmann::json& object, const std::string& where);
 
 /// "key=value,key=value" (the keys of a "families" entry) as a JSON object: numbers become
 /// numbers, other values strings.
@@ -31,4 +31,4 @@ nlohmann::json family_spec_object(const std::string& spec);
 /// A box from [x0, y0, z0, x1, y1, z1] or {"min": [...], "max": [...]}.
 dfn::Box box_from_json(const nlohmann::json& value, const std::string& where);
 
-}  // namespace dfnconvert
+}  // namespace dfn::generator

@@ -1,5 +1,5 @@
-// The generator's parameter file and family specs (generate_parameters.h).
-#include "generate_parameters.h"
+// The generator's parameter file and family specs (parameters_json.h).
+#include "dfnkit/generator/parameters_json.h"
 
 #include <charconv>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include "dfnkit/generator/distributions.h"
 #include "dfnkit/kernel/error.h"
 
-namespace dfnconvert {
+namespace dfn::generator {
 
 namespace {
 
@@ -230,4 +230,4 @@ dfn::generator::GeneratorParameters read_generator_file(const std::string& path)
   return generator_parameters_from_json(read_generator_json(path), path);
 }
 
-}  // namespace dfnconvert
+}  // namespace dfn::generator
