@@ -486,30 +486,9 @@ double polygon_area(const std::vector<Point3>& c) {
   return 0.5 * kernel::norm_inexact(n);
 }
 
-// Every node of the surface lies in the convex polygon `c` (projected along z, with slack
-// `eps` for rounded cut points) and every surface face is youngest and has its two sides
-// in different polyhedra.
-void require_surface_within(const SkeletonMesh& sk, const Fracture& f, const std::vector<Point3>& c, double eps) {
-  std::vector<Index> leaves;
-  for (Index g : f.surface) sk.youngest_faces(g, leaves);
-  REQUIRE(!leaves.empty());
-  for (Index g : leaves) {
-    const Face& fc = sk.face(g);
-    CHECK(fc.polyhedra[0] != fc.polyhedra[1]);
-    for (int k = 0; k < fc.corner_count(); ++k) {
-      const Point3& p = sk.node(fc.nodes[k]);
-      for (std::size_t j = 0; j < c.size(); ++j) {
-        const Point3 &a = c[j], &b = c[(j + 1) % c.size()];
-        const double cr = (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
-        const double len = std::hypot(b.x - a.x, b.y - a.y);
-        CHECK(cr / len >= -eps);  // the corners are counter-clockwise seen from +z
-      }
-    }
-  }
-}
-
-// As require_surface_within, for a convex polygon in any plane: projected along its normal's
-// largest component.
+// Every node of the surface lies in the convex polygon `c` (projected along its normal's
+// largest component, with slack `eps` for rounded cut points) and every surface face is
+// youngest and has its two sides in different polyhedra.
 void require_surface_in_polygon(const SkeletonMesh& sk, const Fracture& f, const std::vector<Point3>& c, double eps) {
   Point3 n{0, 0, 0};
   for (std::size_t k = 0; k < c.size(); ++k) {
@@ -535,6 +514,11 @@ void require_surface_in_polygon(const SkeletonMesh& sk, const Fracture& f, const
       }
     }
   }
+}
+
+// The same, for a polygon counter-clockwise seen from +z (most of the cases here).
+void require_surface_within(const SkeletonMesh& sk, const Fracture& f, const std::vector<Point3>& c, double eps) {
+  require_surface_in_polygon(sk, f, c, eps);
 }
 
 Fracture polygon_fracture(int index, std::vector<Point3> c, FractureLimit limit) {

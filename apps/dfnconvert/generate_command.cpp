@@ -62,16 +62,9 @@ dfn::generator::GeneratorParameters generator_parameters(const GenerateCommandLi
 }
 
 nlohmann::json report_json(const dfn::generator::GeneratorReport& r, double seconds) {
-  nlohmann::json families = nlohmann::json::array();
-  for (const auto& f : r.families) {
-    nlohmann::json rejected = nlohmann::json::object();
-    for (int k = 1; k < dfn::generator::kRejectionReasons; ++k)
-      rejected[dfn::generator::to_string(dfn::generator::RejectionReason(k))] = f.rejected[std::size_t(k)];
-    families.push_back({{"name", f.name}, {"accepted", f.accepted}, {"candidates", f.candidates},
-                        {"rejected", rejected}, {"area", f.area}, {"p32", f.p32}, {"reached", f.reached}});
-  }
-  return {{"fractures", r.fractures}, {"candidates", r.candidates}, {"rejected", r.rejected},
-          {"pair_tests", r.pair_tests}, {"complete", r.complete}, {"seconds", seconds}, {"families", families}};
+  nlohmann::json j = dfn::generator::report_json(r);
+  j["seconds"] = seconds;
+  return j;
 }
 
 void print_report(const dfn::generator::GeneratorReport& r, double seconds) {

@@ -230,4 +230,16 @@ dfn::generator::GeneratorParameters read_generator_file(const std::string& path)
   return generator_parameters_from_json(read_generator_json(path), path);
 }
 
+nlohmann::json report_json(const GeneratorReport& r) {
+  nlohmann::json families = nlohmann::json::array();
+  for (const auto& f : r.families) {
+    nlohmann::json rejected = nlohmann::json::object();
+    for (int k = 1; k < kRejectionReasons; ++k) rejected[to_string(RejectionReason(k))] = f.rejected[std::size_t(k)];
+    families.push_back({{"name", f.name}, {"accepted", f.accepted}, {"candidates", f.candidates},
+                        {"rejected", rejected}, {"area", f.area}, {"p32", f.p32}, {"reached", f.reached}});
+  }
+  return {{"fractures", r.fractures}, {"candidates", r.candidates}, {"rejected", r.rejected},
+          {"pair_tests", r.pair_tests}, {"complete", r.complete}, {"families", families}};
+}
+
 }  // namespace dfn::generator

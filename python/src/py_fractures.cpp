@@ -89,18 +89,6 @@ Handle from_file(const std::string& path, const std::string& format, double plan
   return h;
 }
 
-nlohmann::json report_json(const dfn::generator::GeneratorReport& r) {
-  nlohmann::json families = nlohmann::json::array();
-  for (const auto& f : r.families) {
-    nlohmann::json rejected = nlohmann::json::object();
-    for (int k = 1; k < dfn::generator::kRejectionReasons; ++k)
-      rejected[dfn::generator::to_string(dfn::generator::RejectionReason(k))] = f.rejected[std::size_t(k)];
-    families.push_back({{"name", f.name}, {"accepted", f.accepted}, {"candidates", f.candidates},
-                        {"rejected", rejected}, {"area", f.area}, {"p32", f.p32}, {"reached", f.reached}});
-  }
-  return {{"fractures", r.fractures}, {"candidates", r.candidates}, {"rejected", r.rejected},
-          {"pair_tests", r.pair_tests}, {"complete", r.complete}, {"families", families}};
-}
 
 // The generator on a parameter file (may be empty) completed by `overrides` (the same keys,
 // as JSON text; its families are added after the file's, as `dfnconvert generate --family`).
@@ -122,7 +110,7 @@ Handle generate(const std::string& params, const std::string& overrides) {
     net = dfn::generator::generate_network(p);
   }
   h->list = std::move(net.fractures);
-  h->generator_report_json = report_json(net.report).dump();
+  h->generator_report_json = dfn::generator::report_json(net.report).dump();
   return h;
 }
 

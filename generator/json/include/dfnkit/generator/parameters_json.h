@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dfnkit/generator/generate_network.h"
 #include "dfnkit/generator/parameters.h"
 
 namespace dfn::generator {
@@ -30,5 +31,9 @@ nlohmann::json family_spec_object(const std::string& spec);
 
 /// A box from [x0, y0, z0, x1, y1, z1] or {"min": [...], "max": [...]}.
 dfn::Box box_from_json(const nlohmann::json& value, const std::string& where);
+
+/// What a run of the generator did, as JSON: counts, rejections by reason, per family
+/// (`dfnconvert generate --report` and dfnkit.generate's report).
+nlohmann::json report_json(const GeneratorReport& report);
 
 }  // namespace dfn::generator
