@@ -25,6 +25,7 @@
 #include "dfnkit/io/exodus.h"
 #include "dfnkit/io/mesh.h"
 #include "dfnkit/io/parse_error.h"
+#include "support/parse_error_of.h"
 #include "support/test_io.h"
 
 
@@ -51,15 +52,7 @@ int run_python(const std::string& script, const std::vector<std::string>& args,
                                   output);
 }
 
-template <class F>
-std::optional<ParseError> parse_error_of(F&& f) {
-  try {
-    f();
-  } catch (const ParseError& e) {
-    return e;
-  }
-  return std::nullopt;
-}
+using dfn::test_io::parse_error_of;
 
 Mesh reference_mesh(bool with_tags = true, bool with_groups = true) {
   Mesh m;

@@ -13,6 +13,7 @@
 #include "dfnkit/io/fracture_dfnworks.h"
 #include "dfnkit/io/fracture_list.h"
 #include "dfnkit/io/parse_error.h"
+#include "support/parse_error_of.h"
 
 namespace {
 
@@ -29,15 +30,7 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-template <class F>
-std::optional<ParseError> parse_error_of(F&& f) {
-  try {
-    f();
-  } catch (const ParseError& e) {
-    return e;
-  }
-  return std::nullopt;
-}
+using dfn::test_io::parse_error_of;
 
 // The numbers of the line's `{x, y, z}` groups, read independently of the reader (by
 // replacing the punctuation with spaces).

@@ -21,6 +21,7 @@
 #include "dfnkit/io/fracture_list.h"
 #include "dfnkit/io/parse_error.h"
 #include "dfnkit/kernel/error.h"
+#include "support/parse_error_of.h"
 
 namespace {
 
@@ -49,15 +50,7 @@ void write_file(const std::string& path, const std::string& text) {
 
 // The ParseError that f throws (nullopt when it throws none; other exceptions propagate and
 // fail the test).
-template <class F>
-std::optional<ParseError> parse_error_of(F&& f) {
-  try {
-    f();
-  } catch (const ParseError& e) {
-    return e;
-  }
-  return std::nullopt;
-}
+using dfn::test_io::parse_error_of;
 
 FractureList csv(const std::string& text, const FractureReadOptions& o = {}) {
   return parse_fractures_csv(text, "t.csv", o);

@@ -24,6 +24,7 @@
 
 #include "dfnkit/io/mesh.h"
 #include "dfnkit/io/parse_error.h"
+#include "support/parse_error_of.h"
 #include "support/test_io.h"
 #include "support/vtu_meshes.h"
 #include "dfnkit/io/vtu.h"
@@ -67,15 +68,7 @@ const char* name_of(VtuEncoding e) {
 }
 
 // The ParseError a call throws (any other outcome fails the test).
-template <class F>
-std::optional<ParseError> parse_error_of(F&& f) {
-  try {
-    f();
-  } catch (const ParseError& e) {
-    return e;
-  }
-  return std::nullopt;
-}
+using dfn::test_io::parse_error_of;
 
 // ------------------------------------------------------------------------------------------
 // Round trips.

@@ -20,6 +20,7 @@
 #include "dfnkit/io/parse_error.h"
 #include "dfnkit/io/vtu.h"
 #include "dfnkit/kernel/error.h"
+#include "support/parse_error_of.h"
 #include "support/test_io.h"
 #include "support/vtu_meshes.h"
 
@@ -60,15 +61,7 @@ std::string write_to_string(const Mesh& m, const VtuWriteOptions& o) {
 const VtuEncoding kBinary[] = {VtuEncoding::AppendedRaw, VtuEncoding::Base64};
 const char* name_of(VtuEncoding e) { return e == VtuEncoding::AppendedRaw ? "raw" : "base64"; }
 
-template <class F>
-std::optional<ParseError> parse_error_of(F&& f) {
-  try {
-    f();
-  } catch (const ParseError& e) {
-    return e;
-  }
-  return std::nullopt;
-}
+using dfn::test_io::parse_error_of;
 
 // ------------------------------------------------------------------------------------------
 // Round trips.
