@@ -876,20 +876,22 @@ TEST_CASE("a coplanar fracture takes the faces an earlier one left in its plane"
   // a (recovered) splits cell (0, 0, 0) along a tilted plane; b, extended, lies in the same
   // plane: its section of the cell is made of a's faces and the faces recovery took off a.
   // Its points snap to a's nodes, and triangles over them would lie on those faces: the
-  // region of the shell they bound is incorporated instead. (In a tetrahedral box the same
+  // region of the shell they bound is incorporated instead, at TolDist 0 too (where the
+  // rounding floor snaps them). (In a tetrahedral box the same
   // pair still leaves a hole in a cell that a only touches on its shell: a loop through new
   // points and a's nodes, whose triangles leave the cell. Not solved yet.)
   auto on_plane = [](double x, double y) { return Point3{x, y, 0.2 + 0.1 * x + 0.05 * y}; };
-  for (auto type : {io::CellType::Hexahedron, io::CellType::Prism}) {
-    INFO(int(type));
+  for (auto type : {io::CellType::Hexahedron, io::CellType::Prism})
+    for (double tol : {1e-9, 0.0}) {
+    INFO(int(type) << " tol " << tol);
     SkeletonMesh sk = box_skeleton(type, 2, 2, 2);
     Fracture a = polygon_fracture(0, {on_plane(0.1, 0.1), on_plane(0.4, 0.12), on_plane(0.3, 0.4)},
                                   FractureLimit::Recovered);
     Fracture b = polygon_fracture(1, {on_plane(0.15, 0.05), on_plane(0.45, 0.3), on_plane(0.05, 0.45)},
                                   FractureLimit::Extended);
-    insert_fracture(sk, a, InsertionOptions{1e-9, 1e-9});
+    insert_fracture(sk, a, InsertionOptions{tol, tol});
     require_valid(sk);
-    insert_fracture(sk, b, InsertionOptions{1e-9, 1e-9});
+    insert_fracture(sk, b, InsertionOptions{tol, tol});
     require_valid(sk);
     for (const auto& w : b.warnings) UNSCOPED_INFO(w);
     CHECK(b.warnings.empty());

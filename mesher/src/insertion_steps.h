@@ -215,10 +215,10 @@ PolyhedronCut cut_sub_polygons(SkeletonMesh& m, Fracture& f, const Scratch& s, I
 /// The corner opposite edge (a, b) in the triangle of `tris` that has that edge, or kNone.
 /// --- region_incorporation.cpp: Algorithm 3.3.3 over several faces. Does the loop (nodes,
 /// ribs[j] joining nodes[j] and nodes[j + 1]) bound a region of P's shell whose faces lie on
-/// the fracture (every corner a loop node or within rounding of the plane, decided exactly:
-/// min(tol_dist, kRoundingFloor x the loop's extent))? Its faces, sorted, in `faces`.
+/// the fracture (every corner, the loop's included, within rounding of the plane, decided
+/// exactly: kRoundingFloor x the loop's extent)? Its faces, sorted, in `faces`.
 bool try_region_incorporation(const SkeletonMesh& m, const Fracture& f, Index P, const std::vector<Index>& nodes,
-                              const std::vector<Index>& ribs, double tol_dist, std::vector<Index>& faces);
+                              const std::vector<Index>& ribs, std::vector<Index>& faces);
 Index apex_at_edge(const Triangles& tris, Index a, Index b);
 
 // --- snap_backoff.cpp: snapping backed off where exact checks refuse it.

@@ -56,16 +56,16 @@ std::vector<std::uint32_t> flat_region(const SkeletonMesh& m, const kernel::Plan
 }  // namespace
 
 bool try_region_incorporation(const SkeletonMesh& m, const Fracture& f, Index P, const std::vector<Index>& nodes,
-                              const std::vector<Index>& ribs, double tol_dist, std::vector<Index>& faces) {
+                              const std::vector<Index>& ribs, std::vector<Index>& faces) {
   if (ribs.empty()) return false;
-  // On the fracture means within rounding (the rounding floor of the loop's extent), not
-  // within TolDist, for the loop's nodes too: faces that snapping merely brought near the
-  // plane, or whose corners it snapped to, are not flat, and taking them would lay the
-  // surface along the shell.
+  // On the fracture means within rounding (the rounding floor of the loop's extent, which
+  // moves intersection points at any tolerance, TolDist 0 included), not within TolDist,
+  // for the loop's nodes too: faces that snapping merely brought near the plane, or whose
+  // corners it snapped to, are not flat, and taking them would lay the surface along the
+  // shell.
   double extent = 0;
-  for (Index n : nodes)
-    extent = std::max(extent, kernel::distance_inexact(m.node(n), m.node(nodes[0])));
-  const double flat_tol = std::min(tol_dist, kRoundingFloor * extent);
+  for (Index n : nodes) extent = std::max(extent, kernel::distance_inexact(m.node(n), m.node(nodes[0])));
+  const double flat_tol = kRoundingFloor * extent;
   std::vector<OrientedFace> shell;
   m.youngest_shell(P, shell);
   std::vector<RibUse> uses;

@@ -462,9 +462,9 @@ const char* triangulate_loop(SkeletonMesh& m, const Fracture& f, Index P, const 
 // The region of P's shell that the loop bounds on the fracture, added to the cut's
 // incorporated faces, when there is one.
 bool incorporate_region(const SkeletonMesh& m, const Fracture& f, Index P, const std::vector<Index>& nodes,
-                        const std::vector<Index>& ribs, double tol_dist, PolyhedronCut& cut) {
+                        const std::vector<Index>& ribs, PolyhedronCut& cut) {
   std::vector<Index> region;
-  if (!try_region_incorporation(m, f, P, nodes, ribs, tol_dist, region)) return false;
+  if (!try_region_incorporation(m, f, P, nodes, ribs, region)) return false;
   cut.incorporated.insert(cut.incorporated.end(), region.begin(), region.end());
   return true;
 }
@@ -488,11 +488,11 @@ void add_loop(SkeletonMesh& m, Fracture& f, Index P, Loop&& loop, Index first_ne
   // fracture's, a coarse face that others refined): when it runs through existing nodes
   // only, or when triangles over it would lie on existing faces, that region is the piece.
   const bool existing_nodes = std::all_of(nodes.begin(), nodes.end(), [&](Index n) { return n < first_new_node; });
-  if (existing_nodes && incorporate_region(m, f, P, nodes, ribs, options.tol_dist, cut)) return;
+  if (existing_nodes && incorporate_region(m, f, P, nodes, ribs, cut)) return;
   Triangles tris;
   if (const char* failure = triangulate_loop(m, f, P, nodes, ribs, first_new_node, shell, tris)) {
     if (!existing_nodes && failure == kOverlapsExistingFace &&
-        incorporate_region(m, f, P, nodes, ribs, options.tol_dist, cut))
+        incorporate_region(m, f, P, nodes, ribs, cut))
       return;
     if (cut.failure.empty()) cut.failure = failure;
     return;
