@@ -27,6 +27,7 @@
 #include "dfnkit/io/parse_error.h"
 #include "support/parse_error_of.h"
 #include "support/test_io.h"
+#include "support/vtu_meshes.h"
 
 
 namespace {
@@ -54,27 +55,10 @@ int run_python(const std::string& script, const std::vector<std::string>& args,
 
 using dfn::test_io::parse_error_of;
 
+// The readers' reference mesh (support/vtu_meshes.h), with a 210-character name among its
+// groups.
 Mesh reference_mesh(bool with_tags = true, bool with_groups = true) {
-  Mesh m;
-  m.nodes = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1},
-             {1, 1, 1}, {0, 1, 1}, {2, 0, 0}, {2, 0, 1}, {0.5, 0.5, -1}, {0.1, 1.0 / 3.0, 2.5}};
-  struct C {
-    CellType t;
-    std::vector<std::int64_t> n;
-  };
-  const std::vector<C> cells = {
-      {CellType::Hexahedron, {0, 1, 2, 3, 4, 5, 6, 7}}, {CellType::Prism, {1, 8, 2, 5, 9, 6}},
-      {CellType::Pyramid, {0, 3, 2, 1, 10}},           {CellType::Tetrahedron, {4, 5, 7, 11}},
-      {CellType::Triangle, {4, 5, 6}},                 {CellType::Quadrangle, {0, 1, 5, 4}},
-      {CellType::Line, {0, 8}},                        {CellType::Point, {11}},
-  };
-  const int physical[] = {1, 1, 2, 2, 10, 11, 20, 0};
-  const int entity[] = {5, 6, 7, 8, 9, 10, 11, 12};
-  const std::int64_t coarse[] = {0, 0, 1, 2, -1, -1, -1, -1};
-  for (std::size_t c = 0; c < cells.size(); ++c)
-    m.add_cell(cells[c].t, cells[c].n.data(), physical[c], entity[c], with_tags ? std::int64_t(10 + c) : -1, coarse[c]);
-  if (with_tags)
-    for (std::size_t i = 0; i < m.nodes.size(); ++i) m.node_tags.push_back(std::int64_t(101 + i));
+  Mesh m = dfn::test_vtu::reference_mesh(with_tags, false);
   if (with_groups)
     m.physical_groups = {{3, 1, "matrix"},
                          {3, 2, "inclusion & <core> \"q\" 'a'"},
