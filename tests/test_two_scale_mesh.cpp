@@ -580,3 +580,33 @@ TEST_CASE("incomplete_fractures: left-out sub-polygons and an area deficit make 
   CHECK_FALSE(incomplete_fractures(list, st)[0].partial);
   CHECK(empty_fractures(list, st).size() == 1);
 }
+
+// Seed 1, network 10 of bench/random_survey: a quadrilateral given with an edge of an earlier
+// triangle. Its corners are lifted onto its own exact plane, so exactly the two fractures
+// only touch at a point; at TolDist 0 the contact search missed the common edge and wrote no
+// intersection group, although both surfaces run along it. The contact tolerance is now at
+// least the coordinates' rounding.
+TEST_CASE("fractures given with a common edge at TolDist 0: their intersection is a group") {
+  const io::Mesh coarse =
+      box(io::CellType::Pyramid, 3, 3, 3, {0, 0, 0}, {1.1606462076145572, 0.8273600200194414, 1.1369111879028029});
+  const Point3 p{1.611723464691849, 0.5834476914590804, -1.2746766616491156};
+  const Point3 q{-1.1959439831110292, 0.019849676478648104, 1.4161345801437992};
+  io::FractureList list;
+  list.fractures.push_back(spec(2, {p, q, {1.2094260294552983, 1.8668052418771626, 2.9032635592212417}},
+                                io::FractureLimit::Recovered));
+  list.fractures.push_back(spec(3, {p, q, {-6.539157764147156, -0.6648954507051406, -4.302545405696483},
+                                    {-3.731490316344277, -0.10129743572470828, -6.993356647489398}},
+                                io::FractureLimit::Recovered));
+  TwoScaleOptions options;
+  options.tol_dist = 0;
+  options.tol_angle = 0;
+  const auto r = build_two_scale_mesh(coarse, list, options);
+  REQUIRE(r.stats.intersections.size() == 1);
+  CHECK(r.stats.intersections[0].problem.empty());
+  CHECK(r.stats.intersections[0].edges >= 1);
+  const auto report = check_run(coarse, r, list, 1e-12 * 1.2, 0);
+  INFO(io::format_report(report));
+  CHECK(report.ok());
+  CHECK(report.contacts == 1);
+  CHECK(report.missing_intersections == 0);
+}

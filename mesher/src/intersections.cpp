@@ -2,6 +2,7 @@
 // TolDist), and for each the shortest path by Boost.Graph Dijkstra over the edges both
 // surfaces share, between the nodes nearest to the ends of the contact segment.
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <optional>
@@ -37,6 +38,10 @@ PairEdges shared_edges_by_pair(const std::vector<FractureSurface>& surfaces) {
 
 using Box = std::array<double, 6>;  // min x, y, z, max x, y, z
 
+/// Relative to the coordinates' magnitude: contacts closer than this are contacts at any
+/// TolDist (the check of a survey allows TolDist + 1e-12 x the box's magnitude).
+constexpr double kContactRoundingFloor = 1e-12;
+
 // Bounding boxes, to skip pairs that are obviously apart before the exact contact test,
 // with a margin of 2 TolDist and contact_box_margin of the diameter.
 std::vector<Box> contact_boxes(const std::vector<Fracture>& fractures, const Parameters& parameters) {
@@ -59,6 +64,16 @@ bool boxes_apart(const Box& a, const Box& b) {
   for (int k = 0; k < 3; ++k)
     if (a[k + 3] < b[k] || b[k + 3] < a[k]) return true;
   return false;
+}
+
+// The distance within which two fractures are in contact: TolDist, and at least the
+// rounding of their coordinates (the corners are lifted onto each polygon's exact plane, so
+// fractures given with a common edge meet along it only up to rounding; insertion makes
+// them share nodes at TolDist 0 too, within kRoundingFloor of a rib).
+double contact_tolerance(const Box& a, const Box& b, const Parameters& parameters) {
+  double magnitude = 0;
+  for (int k = 0; k < 6; ++k) magnitude = std::max({magnitude, std::fabs(a[k]), std::fabs(b[k])});
+  return std::max(parameters.tol_dist, kContactRoundingFloor * magnitude);
 }
 
 struct Segment {
@@ -151,7 +166,8 @@ IntersectionReport find_intersections(TwoScaleState& state, const Parameters& pa
     for (std::size_t j = i + 1; j < fractures.size(); ++j) {
       if (state.surfaces[i].triangles.empty() || state.surfaces[j].triangles.empty()) continue;
       if (boxes_apart(boxes[i], boxes[j])) continue;
-      const auto contact = kernel::find_polygon_contact(fractures[i].polygon, fractures[j].polygon, parameters.tol_dist);
+      const auto contact = kernel::find_polygon_contact(fractures[i].polygon, fractures[j].polygon,
+                                                        contact_tolerance(boxes[i], boxes[j], parameters));
       if (contact.kind == kernel::ContactKind::Apart) continue;
       IntersectionStats is;
       is.i = std::min(fractures[i].index, fractures[j].index);
