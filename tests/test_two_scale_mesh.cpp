@@ -284,8 +284,9 @@ TEST_CASE("Berre case 4: the 106 contacts of the field network, T-terminations w
 // runs were refused (case 3 4x9x4: TetGen on a folded shell; case 4 10^3 and 20^3: a fold
 // and a shell TetGen could not mesh) before snapping backed off where exact checks fail.
 namespace {
-void thesis_tolerances(const std::string& csv, Point3 lo, Point3 hi, std::array<int, 3> cells, io::CellType type,
-                       double tol_dist, double tol_angle) {
+// The run's intersections, after its checks.
+std::vector<IntersectionStats> thesis_tolerances(const std::string& csv, Point3 lo, Point3 hi, std::array<int, 3> cells,
+                                                 io::CellType type, double tol_dist, double tol_angle) {
   INFO(csv << " " << cells[0] << "x" << cells[1] << "x" << cells[2] << " cell type " << int(type));
   const io::Mesh coarse = box(type, cells[0], cells[1], cells[2], lo, hi);
   const io::FractureList list = io::read_fractures(std::string(DFNKIT_TEST_DATA) + "/berre2021/csv/" + csv);
@@ -320,6 +321,13 @@ void thesis_tolerances(const std::string& csv, Point3 lo, Point3 hi, std::array<
   std::size_t skipped = 0;
   for (const auto& f : r.stats.fractures) skipped += f.skipped_sub_polygons;
   CHECK(skipped == 0);
+  return r.stats.intersections;
+}
+
+std::size_t path_edges(const std::vector<IntersectionStats>& intersections, int i, int j) {
+  for (const auto& x : intersections)
+    if (x.i == i && x.j == j) return x.edges;
+  return 0;
 }
 }  // namespace
 
@@ -327,8 +335,13 @@ TEST_CASE("Berre cases at the thesis' tolerances: no refusal, no empty fracture,
   thesis_tolerances("case3.csv", {0, 0, 0}, {1, 2.25, 1}, {4, 9, 4}, io::CellType::Hexahedron, 0.0022, 0.012);
   thesis_tolerances("case3.csv", {0, 0, 0}, {1, 2.25, 1}, {5, 7, 3}, io::CellType::Tetrahedron, 0.0022, 0.012);
   thesis_tolerances("case2.csv", {0, 0, 0}, {1, 1, 1}, {3, 4, 5}, io::CellType::Prism, 0.1, 0.1);
-  thesis_tolerances("case4.csv", {-500, 100, -100}, {350, 1500, 500}, {10, 10, 10}, io::CellType::Hexahedron, 5,
-                    0.2618);
+  const auto case4 = thesis_tolerances("case4.csv", {-500, 100, -100}, {350, 1500, 500}, {10, 10, 10},
+                                       io::CellType::Hexahedron, 5, 0.2618);
+  // Snapping left the edges that fractures 0 and 34, and 0 and 37, share in two pieces each;
+  // there was no group ("the shared edges do not connect the intersection's ends"). The
+  // group is now the piece nearest to the contact's ends.
+  CHECK(path_edges(case4, 0, 34) > 0);
+  CHECK(path_edges(case4, 0, 37) > 0);
 }
 
 // Refused ("a polyhedron lies on both sides of one face") and, before that, written with

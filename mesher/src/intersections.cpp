@@ -8,8 +8,10 @@
 #include <optional>
 
 #include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/connected_components.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
 
+#include "dfnkit/kernel/check.h"
 #include "dfnkit/kernel/polygon_intersection.h"
 #include "two_scale_steps.h"
 
@@ -97,61 +99,113 @@ std::optional<Segment> contact_segment(const kernel::PolygonContact& contact, In
   return std::nullopt;
 }
 
-// The shortest path over the shared edges `keys` between the graph nodes nearest to the
-// segment's ends, as edges from its start; empty with the reason in is.problem when there is
-// none.
-std::vector<std::array<Index, 2>> shortest_path(const SkeletonMesh& sk, const std::vector<EdgeKey>& keys,
-                                                const Segment& segment, IntersectionStats& is,
-                                                std::vector<std::string>& warnings) {
+// The graph of the shared edges `keys`: its nodes (skeleton numbers, sorted) and its edges
+// in local numbers, weighted by length.
+using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
+                                    boost::property<boost::edge_weight_t, double>>;
+struct SharedGraph {
+  std::vector<Index> verts;
+  Graph g;
+};
+
+SharedGraph shared_graph(const SkeletonMesh& sk, const std::vector<EdgeKey>& keys) {
   std::vector<std::array<Index, 2>> shared;
   for (EdgeKey key : keys) shared.push_back(edge_nodes(key));
   std::sort(shared.begin(), shared.end());
-  std::vector<Index> verts;
+  SharedGraph sg;
   for (auto& e : shared) {
-    verts.push_back(e[0]);
-    verts.push_back(e[1]);
+    sg.verts.push_back(e[0]);
+    sg.verts.push_back(e[1]);
   }
-  std::sort(verts.begin(), verts.end());
-  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
-  auto local = [&](Index n) { return int(std::lower_bound(verts.begin(), verts.end(), n) - verts.begin()); };
-  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
-                                      boost::property<boost::edge_weight_t, double>>;
-  Graph g(verts.size());
-  for (auto& e : shared) boost::add_edge(local(e[0]), local(e[1]), kernel::distance_inexact(sk.node(e[0]), sk.node(e[1])), g);
-  auto nearest = [&](const kernel::Point3& p, int skip = -1) {
-    int best = 0;
-    double bd = std::numeric_limits<double>::infinity();
-    for (int v = 0; v < int(verts.size()); ++v) {
-      if (v == skip) continue;
-      const double d = kernel::distance_inexact(sk.node(verts[v]), p);
-      if (d < bd) {
-        bd = d;
-        best = v;
-      }
-    }
-    return best;
-  };
-  const int s = nearest(segment.a);
-  int e = nearest(segment.b);
+  std::sort(sg.verts.begin(), sg.verts.end());
+  sg.verts.erase(std::unique(sg.verts.begin(), sg.verts.end()), sg.verts.end());
+  auto local = [&](Index n) { return int(std::lower_bound(sg.verts.begin(), sg.verts.end(), n) - sg.verts.begin()); };
+  sg.g = Graph(sg.verts.size());
+  for (auto& e : shared)
+    boost::add_edge(local(e[0]), local(e[1]), kernel::distance_inexact(sk.node(e[0]), sk.node(e[1])), sg.g);
+  return sg;
+}
+
+// The ends of the path in one connected piece of the shared edges: its nodes nearest to the
+// segment's ends (distinct when the piece has two nodes or more), and how far they are.
+struct PieceEnds {
+  int s = -1, e = -1;
+  bool shorter_than_edges = false;  // both ends were nearest to one node
+  double miss = std::numeric_limits<double>::infinity();
+};
+
+// For every piece (component numbers `component`, `pieces` of them), its ends; a piece that
+// is one node has none.
+std::vector<PieceEnds> piece_ends(const SkeletonMesh& sk, const SharedGraph& sg, const std::vector<int>& component,
+                                  int pieces, const Segment& segment) {
+  std::vector<PieceEnds> ends(static_cast<std::size_t>(pieces));
+  std::vector<double> ds(static_cast<std::size_t>(pieces), std::numeric_limits<double>::infinity()), de = ds;
+  for (int v = 0; v < int(sg.verts.size()); ++v) {
+    const auto c = std::size_t(component[std::size_t(v)]);
+    const double a = kernel::distance_inexact(sk.node(sg.verts[std::size_t(v)]), segment.a);
+    const double b = kernel::distance_inexact(sk.node(sg.verts[std::size_t(v)]), segment.b);
+    if (a < ds[c]) ds[c] = a, ends[c].s = v;
+    if (b < de[c]) de[c] = b, ends[c].e = v;
+  }
   // An intersection shorter than the edges around it: both ends are nearest to one node.
-  // Approximate it by the path to the next nearest node to its far end.
-  if (s == e && verts.size() >= 2) {
-    e = nearest(segment.b, s);
-    warnings.push_back("intersection " + std::to_string(is.i) + "-" + std::to_string(is.j) +
-                       ": shorter than the mesh edges around it; approximated by the shared edges nearest to it");
+  // Its far end then goes to the next nearest node of the piece.
+  for (auto& pe : ends) pe.shorter_than_edges = pe.s == pe.e;
+  std::fill(de.begin(), de.end(), std::numeric_limits<double>::infinity());
+  for (int v = 0; v < int(sg.verts.size()); ++v) {
+    const auto c = std::size_t(component[std::size_t(v)]);
+    if (!ends[c].shorter_than_edges || v == ends[c].s) continue;
+    const double b = kernel::distance_inexact(sk.node(sg.verts[std::size_t(v)]), segment.b);
+    if (b < de[c]) de[c] = b, ends[c].e = v;
   }
-  std::vector<int> pred(verts.size());
-  std::vector<double> dist(verts.size());
-  boost::dijkstra_shortest_paths(g, s, boost::predecessor_map(pred.data()).distance_map(dist.data()));
+  for (std::size_t c = 0; c < ends.size(); ++c) {
+    if (ends[c].s == ends[c].e) continue;
+    ends[c].miss = kernel::distance_inexact(sk.node(sg.verts[std::size_t(ends[c].s)]), segment.a) +
+                   kernel::distance_inexact(sk.node(sg.verts[std::size_t(ends[c].e)]), segment.b);
+  }
+  return ends;
+}
+
+// The shortest path in one piece between its ends, as edges from its start.
+void piece_path(const SharedGraph& sg, const PieceEnds& ends, std::vector<std::array<Index, 2>>& path) {
+  std::vector<int> pred(sg.verts.size());
+  std::vector<double> dist(sg.verts.size());
+  boost::dijkstra_shortest_paths(sg.g, ends.s, boost::predecessor_map(pred.data()).distance_map(dist.data()));
+  DFN_ASSERT(pred[std::size_t(ends.e)] != ends.e, "the ends of a piece are connected");
+  path.clear();
+  for (int v = ends.e; v != ends.s; v = pred[std::size_t(v)])
+    path.push_back({sg.verts[std::size_t(pred[std::size_t(v)])], sg.verts[std::size_t(v)]});
+  std::reverse(path.begin(), path.end());
+}
+
+// The shortest path over the shared edges `keys` between the graph nodes nearest to the
+// segment's ends, as edges from its start. Snapping can leave the shared edges in several
+// pieces along the contact; a group is one connected chain (docs/mesher.md), so it is then
+// the path of the piece whose ends come nearest to the segment's (the sum of the two
+// distances; ties by node order), with a warning. Empty, with the reason in is.problem, when
+// no piece has two nodes.
+std::vector<std::array<Index, 2>> shortest_path(const SkeletonMesh& sk, const std::vector<EdgeKey>& keys,
+                                                const Segment& segment, IntersectionStats& is,
+                                                std::vector<std::string>& warnings) {
+  const SharedGraph sg = shared_graph(sk, keys);
+  std::vector<int> component(sg.verts.size());
+  const int pieces = sg.verts.empty() ? 0 : int(boost::connected_components(sg.g, component.data()));
+  const std::vector<PieceEnds> ends = piece_ends(sk, sg, component, pieces, segment);
+  std::vector<std::size_t> order;
+  for (std::size_t c = 0; c < ends.size(); ++c)
+    if (ends[c].s != ends[c].e) order.push_back(c);
   std::vector<std::array<Index, 2>> path;
-  if (s == e) {
+  if (order.empty()) {
     is.problem = "both ends of the intersection are nearest to one node";
-  } else if (pred[e] == e) {
-    is.problem = "the shared edges do not connect the intersection's ends";
-  } else {
-    for (int v = e; v != s; v = pred[v]) path.push_back({verts[pred[v]], verts[v]});
-    std::reverse(path.begin(), path.end());
+    return path;
   }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ends[a].miss < ends[b].miss; });
+  const std::string name = "intersection " + std::to_string(is.i) + "-" + std::to_string(is.j);
+  if (ends[order[0]].shorter_than_edges)
+    warnings.push_back(name + ": shorter than the mesh edges around it; approximated by the shared edges nearest to it");
+  piece_path(sg, ends[order[0]], path);
+  if (pieces > 1)
+    warnings.push_back(name + ": its shared edges are in " + std::to_string(pieces) +
+                       " pieces (snapping moved them apart); the group is the one nearest to the contact's ends");
   return path;
 }
 
@@ -166,8 +220,8 @@ IntersectionReport find_intersections(TwoScaleState& state, const Parameters& pa
     for (std::size_t j = i + 1; j < fractures.size(); ++j) {
       if (state.surfaces[i].triangles.empty() || state.surfaces[j].triangles.empty()) continue;
       if (boxes_apart(boxes[i], boxes[j])) continue;
-      const auto contact = kernel::find_polygon_contact(fractures[i].polygon, fractures[j].polygon,
-                                                        contact_tolerance(boxes[i], boxes[j], parameters));
+      const double tolerance = contact_tolerance(boxes[i], boxes[j], parameters);
+      const auto contact = kernel::find_polygon_contact(fractures[i].polygon, fractures[j].polygon, tolerance);
       if (contact.kind == kernel::ContactKind::Apart) continue;
       IntersectionStats is;
       is.i = std::min(fractures[i].index, fractures[j].index);
