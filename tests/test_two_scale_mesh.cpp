@@ -623,3 +623,34 @@ TEST_CASE("fractures given with a common edge at TolDist 0: their intersection i
   CHECK(report.contacts == 1);
   CHECK(report.missing_intersections == 0);
 }
+
+// Seed 1, network 784 of bench/random_survey, reduced to the three fractures that refused
+// it: a triangle on three corners of an extended pentagon, then a second pentagon in their
+// plane. At TolDist 0 the earlier surfaces' nodes, constructed and rounded, lay on random
+// sides of each later plane; the third fracture's surface "folded onto itself" (three faces
+// on one edge). Nodes within the rounding floor of the plane are now on it.
+TEST_CASE("three fractures in one plane up to rounding at TolDist 0: meshed without a fold") {
+  const io::Mesh coarse = box(io::CellType::Pyramid, 2, 4, 3, {-0.545313885340298, -0.19706471073448195, 0.3455117936840761},
+                              {-0.0015911916440424223, 0.48990037637705974, 1.3663665471851103});
+  const std::vector<Point3> pentagon{{-0.5116367008035155, 0.0940538190414493, 0.593481102104119},
+                                     {-0.5037046378172496, 0.11243123270656186, 0.530994495819747},
+                                     {-0.4792186074960256, 0.06552241818212856, 0.5294778175422691},
+                                     {-0.4777566701873294, 0.03213373189662462, 0.5858702227878385},
+                                     {-0.49950307722592063, 0.0456723849496031, 0.6391460816021093}};
+  io::FractureList list;
+  list.fractures.push_back(spec(0, pentagon));
+  list.fractures.push_back(spec(1, {pentagon[0], pentagon[1], pentagon[2]}, io::FractureLimit::Recovered));
+  list.fractures.push_back(spec(8, {{-0.5073788751741408, 0.09706893080851617, 0.5725874805217223},
+                                    {-0.498838640374247, 0.11685538837782539, 0.5053098642898474},
+                                    {-0.4724752026881556, 0.0663499535474444, 0.5036768983605566},
+                                    {-0.4709011748595053, 0.03040127020593274, 0.5643930553756746},
+                                    {-0.4943149352501123, 0.04497796685432462, 0.621753712272583}}));
+  TwoScaleOptions options;
+  options.tol_dist = 0;
+  options.tol_angle = 0;
+  const auto r = build_two_scale_mesh(coarse, list, options);
+  const auto report = check_run(coarse, r, list, 1e-12 * 1.4, 0);
+  INFO(io::format_report(report));
+  CHECK(report.ok());
+  CHECK(incomplete_fractures(list, r.stats).empty());
+}

@@ -1,7 +1,10 @@
 // Thesis 3.2.2-3.2.4 and the first part of 3.4: the side of every node, the ribs the
 // fracture cuts, and the polyhedra its surface goes through under its limit.
 #include <algorithm>
+#include <cmath>
 
+#include "dfnkit/kernel/plane_distance.h"
+#include "dfnkit/kernel/point_in_polygon.h"
 #include "dfnkit/kernel/segment_polygon.h"
 #include "dfnkit/kernel/segment_triangle.h"
 #include "insertion_steps.h"
@@ -84,11 +87,50 @@ std::vector<Index> faces_around(const SkeletonMesh& m, const std::vector<Index>&
 }
 
 // Step 0 (thesis 3.2.2): the side of every node, exactly. The binary view counts On as below.
+// A node within the rounding floor of the plane (kRoundingFloor x the coordinates'
+// magnitude, decided exactly by kernel::compare_plane_distance) is on it: the nodes of an
+// earlier fracture in the same plane, constructed and rounded, are then on this one too,
+// where their sides would be the noise of rounding (a rib between two of them would be cut
+// within rounding of its ends, which the floor takes to the ends anyway).
 void classify_nodes(const SkeletonMesh& m, const Fracture& f, Scratch& s) {
   s.side.resize(m.node_count());
   const kernel::PlaneClassifier& plane = f.polygon.plane();
-  for (std::size_t n = 0; n < m.node_count(); ++n) s.side[n] = plane.classify(m.node(Index(n)));
+  double magnitude = 0;
+  for (std::size_t n = 0; n < m.node_count(); ++n) {
+    const Point3& p = m.node(Index(n));
+    magnitude = std::max({magnitude, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+  }
+  const double floor = kRoundingFloor * magnitude;
+  // |orient3d(a, b, c, p)| / |normal| bounds the distance from above up to the rounding of
+  // doubles; only points it puts within twice the floor go to the exact comparison.
+  const Point3 a = plane.a(), u = kernel::sub_inexact(plane.b(), a), v = kernel::sub_inexact(plane.c(), a);
+  const Point3 normal = kernel::cross_inexact(u, v);
+  const double norm = kernel::norm_inexact(normal);
+  for (std::size_t n = 0; n < m.node_count(); ++n) {
+    const Point3& p = m.node(Index(n));
+    Side side = plane.classify(p);
+    if (side != Side::On && floor > 0 &&
+        std::fabs(kernel::dot_inexact(normal, kernel::sub_inexact(p, a))) <= 2 * floor * norm &&
+        kernel::compare_plane_distance(plane, p, floor) != kernel::Comparison::Larger)
+      side = Side::On;
+    s.side[n] = side;
+  }
 }
+
+namespace {
+
+// Does rib a-b, straddling in the binary view, cross the polygon? With an end on the plane
+// the meeting point is that end; one that is On only within the rounding floor is located
+// in the polygon directly (the kernel's crossing test takes exact sides).
+bool rib_crosses_polygon(const SkeletonMesh& m, const Fracture& f, const Scratch& s, Index a, Index b) {
+  for (Index e : {a, b})
+    if (s.side[e] == Side::On && f.polygon.plane().classify(m.node(e)) != Side::On)
+      return kernel::locate_in_polygon(f.polygon, m.node(e)).where != kernel::PolygonLocation::Outside;
+  return kernel::segment_crosses_polygon(f.polygon, m.node(a), m.node(b), s.side[a], s.side[b]).kind !=
+         kernel::CrossingKind::None;
+}
+
+}  // namespace
 
 // Step 1 (thesis 3.2.3-3.2.4): youngest ribs with ends on both sides, and whether each one
 // crosses the polygon (exact, from orientation signs only).
@@ -101,8 +143,7 @@ void find_cut_ribs(const SkeletonMesh& m, Fracture& f, Scratch& s, std::vector<I
     if (above(s, a) == above(s, b)) continue;
     s.rib_state[r] = 1;
     ++f.straddling_ribs;
-    const auto crossing = kernel::segment_crosses_polygon(f.polygon, m.node(a), m.node(b), s.side[a], s.side[b]);
-    if (crossing.kind != kernel::CrossingKind::None) {
+    if (rib_crosses_polygon(m, f, s, a, b)) {
       s.rib_state[r] = 2;
       in_bounds.push_back(r);
     }

@@ -178,8 +178,8 @@ void refine_intersected_faces(SkeletonMesh& m, Fracture& f, Scratch& s, const st
 
 Index conform_to_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const kernel::PlaneClassifier& plane,
                      const std::vector<Index>& ribs, const InsertionOptions& options,
-                     const std::vector<std::uint8_t>* on_surface) {
-  decide_intersection_points(m, plane, s, ribs, options.tol_dist, on_surface);
+                     const std::vector<std::uint8_t>* on_surface, const std::vector<Side>* sides) {
+  decide_intersection_points(m, plane, s, ribs, options.tol_dist, on_surface, sides);
   const std::vector<Index> faces = intersected_faces(m, ribs);
   impose_tol_angle(m, f, s, faces, options.tol_angle);
   const Index first_new_node = Index(m.node_count());

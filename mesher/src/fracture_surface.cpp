@@ -195,7 +195,7 @@ void mesh_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>
               const std::vector<std::uint8_t>& on_surface, Retry* retry) {
   std::vector<std::vector<CutFace>> cut_faces;
   const std::vector<Index> ribs = collect_cut_faces(m, s, cut, cut_faces);
-  const Index first_new_node = conform_to_cut(m, f, s, f.polygon.plane(), ribs, options, &on_surface);
+  const Index first_new_node = conform_to_cut(m, f, s, f.polygon.plane(), ribs, options, &on_surface, &s.side);
   // Algorithm 3.3.1, MeshFractureSurface: one sub-polygon per intersected polyhedron.
   for (std::size_t i = 0; i < cut.size(); ++i) {
     const Index P = cut[i];

@@ -162,20 +162,23 @@ std::vector<Index> intersected_faces(const SkeletonMesh& m, const std::vector<In
 void refine_intersected_faces(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>& faces);
 /// Thesis 3.2.5-3.2.6 along one cut (the fracture's plane, or a recovery plane): the
 /// intersection points of `ribs` with TolDist and TolAngle, the new nodes, the intersected
-/// faces refined. Returns the node count before the new nodes (the first new node).
+/// faces refined. Returns the node count before the new nodes (the first new node). `sides`:
+/// as for decide_intersection_points.
 Index conform_to_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const kernel::PlaneClassifier& plane,
                      const std::vector<Index>& ribs, const InsertionOptions& options,
-                     const std::vector<std::uint8_t>* on_surface);
+                     const std::vector<std::uint8_t>* on_surface, const std::vector<Side>* sides = nullptr);
 /// The youngest rib joining u and v among the descendants of face g (g included), or kNone.
 Index rib_in_face(const SkeletonMesh& m, Index g, Index u, Index v);
 
 // --- intersection_points.cpp: thesis 3.2.6.
 
 /// TolDist: what the intersection point of each rib becomes (an end, or a candidate point).
-/// A rib with an end flagged in `on_surface` is cut at that end.
+/// A rib with an end flagged in `on_surface`, or On in `sides` (the nodes' sides of this
+/// plane, classify_nodes), is cut at that end.
 void decide_intersection_points(SkeletonMesh& m, const kernel::PlaneClassifier& plane, Scratch& s,
                                 const std::vector<Index>& ribs, double tol,
-                                const std::vector<std::uint8_t>* on_surface = nullptr);
+                                const std::vector<std::uint8_t>* on_surface = nullptr,
+                                const std::vector<Side>* sides = nullptr);
 /// TolAngle: candidates that would make a small angle in a child of `faces` snap to an end.
 void impose_tol_angle(const SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>& faces,
                       double tol_angle);

@@ -114,7 +114,7 @@ void merge_coincident_candidates(const SkeletonMesh& m, Scratch& s) {
 // point, which TolAngle may still snap before it becomes a node.
 void decide_intersection_points(SkeletonMesh& m, const kernel::PlaneClassifier& plane, Scratch& s,
                                 const std::vector<Index>& ribs, double tol,
-                                const std::vector<std::uint8_t>* on_surface) {
+                                const std::vector<std::uint8_t>* on_surface, const std::vector<Side>* sides) {
   s.rib_point.assign(m.rib_count(), kNone);
   s.rib_new.assign(m.rib_count(), 0);
   s.rib_snapped.assign(m.rib_count(), 0);
@@ -127,6 +127,11 @@ void decide_intersection_points(SkeletonMesh& m, const kernel::PlaneClassifier& 
     // An end already on the fracture is the intersection point.
     if (on_surface && !on_surface->empty() && ((*on_surface)[a] || (*on_surface)[b])) {
       s.rib_point[r] = (*on_surface)[a] ? a : b;
+      continue;
+    }
+    // An end on the plane, exactly or within the rounding floor (classify_nodes).
+    if (sides && (std::size_t(std::max(a, b)) < sides->size()) && ((*sides)[a] == Side::On || (*sides)[b] == Side::On)) {
+      s.rib_point[r] = (*sides)[a] == Side::On ? a : b;
       continue;
     }
     const Point3 A = m.node(a), B = m.node(b);

@@ -48,7 +48,8 @@ Apex tetrahedra_apex(const SkeletonMesh& m, const Triangles& tris, const std::ve
     if (worst < best_quality) return -1.0;
     const bool d_above = above(s, side);
     for (Index w : vertices) {
-      if (w == v || on_surface[w] || above(s, w) == d_above) continue;
+      // A spoke with an end on the plane (exactly or within the rounding floor) is cut there.
+      if (w == v || on_surface[w] || above(s, w) == d_above || side == Side::On || s.side[w] == Side::On) continue;
       const auto q = kernel::query_rib_snap(plane, d, m.node(w), tol_dist);
       if (q.source_distance_vs_tol != kernel::Comparison::Larger ||
           q.target_distance_vs_tol != kernel::Comparison::Larger)
