@@ -1,12 +1,15 @@
 # dfnkit::converters — readers and writers of meshes and fracture lists, the box generator.
 # They see the mesh model (dfnkit::mesh), never the mesher.
 # Licence: LGPL-3.0-or-later (links the model and the kernel, exodusII (BSD-3), zlib (zlib licence),
-# nlohmann-json (MIT)).
+# nlohmann-json (MIT), oneTBB (Apache-2.0)).
 find_package(nlohmann_json 3 REQUIRED)
 find_library(DFNKIT_EXODUS_LIBRARY exoIIv2c REQUIRED)
 find_path(DFNKIT_EXODUS_INCLUDE exodusII.h REQUIRED)
 # Compressed .vtu (vtkZLibDataCompressor). Debian: zlib1g-dev.
 find_package(ZLIB REQUIRED)
+# The .msh writer formats in parallel (src/parallel_format.h): oneTBB (Apache-2.0, which
+# LGPL-3.0 code may link; Debian: libtbb-dev).
+find_package(TBB REQUIRED)
 
 add_library(dfnkit_converters STATIC
   src/atomic_file.cpp
@@ -52,7 +55,7 @@ target_include_directories(dfnkit_converters PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(dfnkit_converters PRIVATE ${DFNKIT_EXODUS_INCLUDE})
 target_link_libraries(dfnkit_converters PUBLIC dfnkit::mesh
-                                        PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB ${DFNKIT_EXODUS_LIBRARY})
+                                        PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB TBB::tbb ${DFNKIT_EXODUS_LIBRARY})
 target_compile_options(dfnkit_converters PRIVATE -Wall -Wextra)
 
 # Install: the static library with its headers, exported as dfnkit::converters. A static

@@ -3,6 +3,8 @@
 # 2D constrained triangulation (GPL-3.0). The kernel stays LGPL; see LICENSES.md.
 add_subdirectory(tetgen)
 find_package(nlohmann_json 3 REQUIRED)
+# The parallel stages (parallel.h). oneTBB is Apache-2.0 (Debian: libtbb-dev).
+find_package(TBB REQUIRED)
 
 set(_dfnkit_mesher_sources
   src/skeleton_mesh.cpp
@@ -40,5 +42,5 @@ target_include_directories(dfnkit_mesher PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # nlohmann_json is public: stats_json.h returns its ordered_json.
 target_link_libraries(dfnkit_mesher PUBLIC dfnkit::kernel dfnkit::mesh nlohmann_json::nlohmann_json
-                                    PRIVATE dfnkit::tetgen_adapter)
+                                    PRIVATE dfnkit::tetgen_adapter TBB::tbb)
 target_compile_options(dfnkit_mesher PRIVATE -Wall -Wextra)

@@ -9,6 +9,8 @@ packages=(
   # libraries: CGAL (LGPL kernel parts) with GMP/MPFR; JSON, command line, Exodus II
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev nlohmann-json3-dev libcli11-dev
   libexodusii-dev libnetcdf-dev libtet1.5-dev libboost-graph-dev
+  # the mesher's parallel stages (oneTBB, Apache-2.0)
+  libtbb-dev
   # compressed .vtu (vtkZLibDataCompressor)
   zlib1g-dev
   # tests and benchmarks

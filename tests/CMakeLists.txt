@@ -173,6 +173,12 @@ target_compile_definitions(test_dfnconvert_generate PRIVATE DFNCONVERT="$<TARGET
 add_dependencies(test_dfnconvert_generate dfnconvert)
 catch_discover_tests(test_dfnconvert_generate TEST_PREFIX "dfnconvert: ")
 
+# The parallel stages: the same bytes for --threads 1, 2 and 4 (issue 11), on Berre cases.
+add_test(NAME "threads: dfnconvert mesh writes the same bytes for 1, 2 and 4 threads"
+         COMMAND ${DFNKIT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/threads_identical.py $<TARGET_FILE:dfnconvert>
+                 ${DFNKIT_TEST_DATA} ${CMAKE_CURRENT_BINARY_DIR}/scratch/threads_identical)
+set_tests_properties("threads: dfnconvert mesh writes the same bytes for 1, 2 and 4 threads" PROPERTIES TIMEOUT 600)
+
 # The Python package (python/, docs/python.md): pytest over the build tree's package, with
 # Debian's python3-pytest, meshio and NumPy.
 if(TARGET _dfnkit)

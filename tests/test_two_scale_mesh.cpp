@@ -580,3 +580,33 @@ TEST_CASE("incomplete_fractures: left-out sub-polygons and an area deficit make 
   CHECK_FALSE(incomplete_fractures(list, st)[0].partial);
   CHECK(empty_fractures(list, st).size() == 1);
 }
+
+#include "dfnkit/mesher/stats_json.h"
+
+namespace {
+// The stats without what differs from run to run: wall seconds and memory.
+nlohmann::ordered_json without_timing(nlohmann::ordered_json j) {
+  j.erase("seconds");
+  j.erase("peak_memory_bytes");
+  j["quality_pass"].erase("seconds");
+  for (auto& f : j["fractures"]) f.erase("seconds");
+  return j;
+}
+}  // namespace
+
+TEST_CASE("threads: Berre case 3 in prisms gives the same mesh and stats on 1 and 3 threads, and -1 is refused") {
+  const io::Mesh coarse = box(io::CellType::Prism, 5, 11, 5, {0, 0, 0}, {1, 2.25, 1});
+  const io::FractureList list = io::read_fractures(std::string(DFNKIT_TEST_DATA) + "/berre2021/csv/case3.csv");
+  Parameters p;
+  p.tol_dist = 0.0022;
+  p.tol_angle = 0.012;
+  p.threads = 1;
+  const TwoScaleResult one = build_two_scale_mesh(coarse, list, p);
+  p.threads = 3;
+  const TwoScaleResult three = build_two_scale_mesh(coarse, list, p);
+  CHECK(one.stats.tetgen_polyhedra > 0);
+  CHECK(one.mesh == three.mesh);
+  CHECK(without_timing(stats_json(one.stats)) == without_timing(stats_json(three.stats)));
+  p.threads = -1;
+  CHECK_THROWS_AS(build_two_scale_mesh(coarse, list, p), kernel::InputError);
+}

@@ -87,6 +87,7 @@ struct MeshCommandLine {
   bool no_optimize = false;                                 ///< --no-optimize
   int optimize_passes = -1;                                 ///< -1: not given
   double optimize_gamma = -1;                               ///< -1: not given
+  int threads = 0;                                          ///< --threads; 0: all cores
 };
 CLI::App* add_mesh_command(CLI::App& app, MeshCommandLine& cli);
 int run_mesh(const MeshCommandLine& cli);

@@ -86,6 +86,10 @@ CLI::App* add_mesh_command(CLI::App& app, MeshCommandLine& cli) {
                    "Gmsh gamma below which the quality pass works on a tetrahedron (default " +
                        default_text(dfn::mesher::Parameters{}.optimize_gamma) + ")")
       ->check(CLI::Range(0.0, 1.0));
+  mesh->add_option("--threads", cli.threads,
+                   "Worker threads of the parallel stages and the writer (default 0: all cores); the output is the "
+                   "same for every count")
+      ->check(CLI::Range(0, 1024));
   mesh->add_option("-o,--output", cli.out, "Output mesh (.msh, .vtu, .exo, .vtk; - for standard output; default: CONFIG with .msh)");
   mesh->add_option("--format", cli.format, "Output format: msh22, msh41, vtu, exo or vtk (default: from the extension)")
       ->check(CLI::IsMember({"msh22", "msh41", "vtu", "exo", "vtk"}));
@@ -120,6 +124,7 @@ dfn::mesher::Parameters mesh_parameters(const std::optional<dfn::io::DfnConfig>&
   p.optimize = !cli.no_optimize;
   if (cli.optimize_passes >= 0) p.optimize_passes = cli.optimize_passes;
   if (cli.optimize_gamma >= 0) p.optimize_gamma = cli.optimize_gamma;
+  p.threads = cli.threads;
   return p;
 }
 
@@ -318,6 +323,7 @@ int run_mesh(const MeshCommandLine& cli) {
   dfn::io::MeshWriteOptions wo;
   wo.format = !cli.format.empty() ? *dfn::io::parse_mesh_format(cli.format) : output_format(out_path);
   wo.binary = cli.binary;
+  wo.threads = cli.threads;
   apply_vtu_compression(cli.vtu_compression, wo);
   dfn::io::StagedOutput mesh_out(out_path);
   std::optional<dfn::io::StagedOutput> stats_out;

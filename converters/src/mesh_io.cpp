@@ -93,6 +93,7 @@ void write_mesh(const Mesh& mesh, const std::string& path, const MeshWriteOption
       o.version = options.format == MeshFormat::Msh22 ? MshVersion::V22 : MshVersion::V41;
       o.binary = options.binary;
       o.progress = options.progress;
+      o.threads = options.threads;
       write_msh(mesh, path, o);
       return;
     }

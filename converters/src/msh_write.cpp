@@ -2,7 +2,9 @@
 //
 // Speed: text is formatted with std::to_chars and binary data copied with memcpy straight
 // into the output buffer (output_buffer.h), flushed in big writes; nothing is allocated per
-// node or element.
+// node or element. The long sections (node coordinates in ASCII, elements, element data)
+// are formatted in chunks in parallel and written in order (parallel_format.h), inside a
+// task arena of MshWriteOptions::threads: the same bytes for any thread count.
 
 #include "dfnkit/io/msh.h"
 
@@ -21,6 +23,10 @@
 #include "dfnkit/kernel/error.h"
 #include "msh_common.h"
 #include "output_buffer.h"
+#include "parallel_format.h"
+
+#include <oneapi/tbb/parallel_sort.h>
+#include <oneapi/tbb/task_arena.h>
 
 namespace dfn::io {
 
@@ -65,6 +71,13 @@ class Writer {
   }
 
   void write(OutputBuffer& out) {
+    if (opt_.threads < 0) reject("threads is " + std::to_string(opt_.threads) + "; give 0 (all cores) or more");
+    tbb::task_arena arena(opt_.threads > 0 ? opt_.threads : tbb::task_arena::automatic);
+    arena.execute([&] { write_sections(out); });
+  }
+
+ private:
+  void write_sections(OutputBuffer& out) {
     total_ = std::max<std::size_t>(m_.node_count() + m_.cell_count() + m_.cell_coarse_id.size(), 1);
     step_ = std::max<std::size_t>(total_ / 100, 1);
     next_ = opt_.progress ? 0 : std::numeric_limits<std::size_t>::max();
@@ -83,7 +96,12 @@ class Writer {
     if (opt_.progress) opt_.progress(1.0);
   }
 
- private:
+  // Items [first, last) formatted by format(buffer, begin, end), in parallel chunks written
+  // in order; progress ticks after each chunk.
+  template <class Format>
+  void parallel(OutputBuffer& out, std::size_t first, std::size_t last, Format&& format) {
+    pf_.run(out, first, last, format, [&](std::size_t items) { tick(items); });
+  }
   [[noreturn]] void reject(const std::string& why) const {
     throw dfn::kernel::InputError(name_ + ": cannot write .msh: " + why);
   }
@@ -230,7 +248,8 @@ class Writer {
   void entities(OutputBuffer& out) {
     std::vector<int> order(ents_.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
+    // (dim, tag) is unique per entity, so any sort gives this order.
+    tbb::parallel_sort(order.begin(), order.end(), [&](int a, int b) {
       const Entity &x = ents_[std::size_t(a)], &y = ents_[std::size_t(b)];
       return x.dim != y.dim ? x.dim < y.dim : x.tag < y.tag;
     });
@@ -373,10 +392,9 @@ class Writer {
       *p++ = '\n';
       out.done(p);
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      out.done(put_xyz(out.room(100), m_.nodes[i]));
-      tick();
-    }
+    parallel(out, 0, n, [&](OutputBuffer& b, std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) b.done(put_xyz(b.room(100), m_.nodes[i]));
+    });
   }
 
   static char* put_xyz(char* p, const Point3& x) {
@@ -403,8 +421,10 @@ class Writer {
       std::size_t end = c + 1;
       while (end < m && m_.cell_types[end] == m_.cell_types[c] && cell_entity_[end] == cell_entity_[c]) ++end;
       block_header4(out, ents_[std::size_t(cell_entity_[c])], gmsh_type(m_.cell_types[c]), end - c);
-      if (binary()) element_block4_binary(out, c, end);
-      else element_block4_ascii(out, c, end);
+      parallel(out, c, end, [&](OutputBuffer& b, std::size_t begin, std::size_t stop) {
+        if (binary()) element_block4_binary(b, begin, stop);
+        else element_block4_ascii(b, begin, stop);
+      });
       c = end;
     }
     end_section(out, "$EndElements\n");
@@ -424,7 +444,6 @@ class Writer {
         std::memcpy(p, &nt, 8);
       }
       out.done(p);
-      tick();
     }
   }
 
@@ -440,7 +459,6 @@ class Writer {
       }
       *p++ = '\n';
       out.done(p);
-      tick();
     }
   }
 
@@ -456,17 +474,18 @@ class Writer {
     const std::size_t n = m_.node_count();
     out.put("$Nodes\n");
     count_line(out, n);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (binary()) {
-        tagged_binary(out, i32(m_.node_tag(i)), &m_.nodes[i], sizeof(Point3));
-      } else {
-        char* p = out.room(120);
-        p = put_int(p, m_.node_tag(i));
-        *p++ = ' ';
-        out.done(put_xyz(p, m_.nodes[i]));
+    parallel(out, 0, n, [&](OutputBuffer& b, std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        if (binary()) {
+          tagged_binary(b, i32(m_.node_tag(i)), &m_.nodes[i], sizeof(Point3));
+        } else {
+          char* p = b.room(120);
+          p = put_int(p, m_.node_tag(i));
+          *p++ = ' ';
+          b.done(put_xyz(p, m_.nodes[i]));
+        }
       }
-      tick();
-    }
+    });
     end_section(out, "$EndNodes\n");
   }
 
@@ -484,11 +503,12 @@ class Writer {
         const i32 header[3] = {type, i32(end - c), 2};
         out.bytes(header, sizeof header);
       }
-      for (std::size_t j = c; j < end; ++j) {
-        if (binary()) element2_binary(out, j, k);
-        else element2_ascii(out, j, type, k);
-        tick();
-      }
+      parallel(out, c, end, [&](OutputBuffer& b, std::size_t begin, std::size_t stop) {
+        for (std::size_t j = begin; j < stop; ++j) {
+          if (binary()) element2_binary(b, j, k);
+          else element2_ascii(b, j, type, k);
+        }
+      });
       c = end;
     }
     end_section(out, "$EndElements\n");
@@ -528,20 +548,21 @@ class Writer {
     const std::size_t m = m_.cell_count();
     out.put("$ElementData\n1\n\"coarse_id\"\n1\n0\n3\n0\n1\n");
     count_line(out, m);
-    for (std::size_t c = 0; c < m; ++c) {
-      if (binary()) {
-        const double v = double(m_.cell_coarse_id[c]);  // element data values are doubles
-        tagged_binary(out, i32(m_.cell_tag(c)), &v, sizeof v);
-      } else {
-        char* p = out.room(48);
-        p = put_int(p, m_.cell_tag(c));
-        *p++ = ' ';
-        p = put_int(p, m_.cell_coarse_id[c]);
-        *p++ = '\n';
-        out.done(p);
+    parallel(out, 0, m, [&](OutputBuffer& b, std::size_t begin, std::size_t end) {
+      for (std::size_t c = begin; c < end; ++c) {
+        if (binary()) {
+          const double v = double(m_.cell_coarse_id[c]);  // element data values are doubles
+          tagged_binary(b, i32(m_.cell_tag(c)), &v, sizeof v);
+        } else {
+          char* p = b.room(48);
+          p = put_int(p, m_.cell_tag(c));
+          *p++ = ' ';
+          p = put_int(p, m_.cell_coarse_id[c]);
+          *p++ = '\n';
+          b.done(p);
+        }
       }
-      tick();
-    }
+    });
     end_section(out, "$EndElementData\n");
   }
 
@@ -554,6 +575,7 @@ class Writer {
   int next_free_[4] = {1, 1, 1, 1};
   int node_entity_ = -1;
   std::size_t total_ = 1, step_ = 1, done_ = 0, next_ = 0;
+  ParallelFormat pf_;
 };
 
 }  // namespace

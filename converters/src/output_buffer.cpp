@@ -11,6 +11,9 @@ namespace dfn::io::detail {
 OutputBuffer::OutputBuffer(std::ostream* os, std::string write_error)
     : os_(os), write_error_(std::move(write_error)), cap_(std::size_t(1) << 22), buf_(new char[cap_]) {}
 
+OutputBuffer::OutputBuffer(std::size_t capacity)
+    : os_(nullptr), cap_(std::max<std::size_t>(capacity, 64)), buf_(new char[cap_]) {}
+
 void OutputBuffer::finish() {
   if (!os_) return;
   flush();

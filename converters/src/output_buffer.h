@@ -21,6 +21,8 @@ class OutputBuffer {
   /// failed write throws FileError(write_error) at once; otherwise the owner of the stream
   /// checks it (AtomicOutputFile::commit does).
   explicit OutputBuffer(std::ostream* os, std::string write_error = {});
+  /// In memory, starting with room for `capacity` bytes.
+  explicit OutputBuffer(std::size_t capacity);
 
   /// Room for n more bytes: write there, then call done() with the end pointer.
   char* room(std::size_t n) {
@@ -49,6 +51,10 @@ class OutputBuffer {
   void finish();
   /// The whole output (in-memory buffers only).
   std::string take() const { return std::string(buf_.get(), size_); }
+  /// What is buffered (in-memory buffers only), and forgetting it (the room stays).
+  const char* data() const { return buf_.get(); }
+  std::size_t size() const { return size_; }
+  void clear() { size_ = 0; }
 
  private:
   void flush();

@@ -8,6 +8,7 @@
 
 #include "dfnkit/kernel/polygon_area.h"
 #include "dfnkit/mesh/polygon_area_in_mesh.h"
+#include "parallel.h"
 #include "two_scale_steps.h"
 
 namespace dfn::mesher {
@@ -30,7 +31,8 @@ void measure_fracture_areas(const Mesh& coarse, const TwoScaleState& state, cons
                             InsertionReport& report) {
   const DomainIndex domain(coarse);
   const SkeletonMesh& sk = state.skeleton;
-  for (std::size_t i = 0; i < state.fractures.size() && i < report.fractures.size(); ++i) {
+  // One fracture per task, each writing its own stats.
+  for_each_chunk(std::min(state.fractures.size(), report.fractures.size()), 1, [&](std::size_t i, std::size_t, std::size_t) {
     const Fracture& f = state.fractures[i];
     FractureStats& fs = report.fractures[i];
     fs.surface_area = 0;
@@ -52,7 +54,7 @@ void measure_fracture_areas(const Mesh& coarse, const TwoScaleState& state, cons
     const double s = largest_snap_distance(parameters, inside.largest_cell_diameter);
     fs.area_deficit_bound = kernel::polygon_perimeter_inexact(f.polygon) * s + std::numbers::pi * s * s +
                             1e-9 * fs.allowed_area;
-  }
+  });
 }
 
 }  // namespace dfn::mesher

@@ -2,6 +2,7 @@
 // TolDist), and for each the shortest path by Boost.Graph Dijkstra over the edges both
 // surfaces share, between the nodes nearest to the ends of the contact segment.
 #include <algorithm>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <optional>
@@ -10,6 +11,7 @@
 #include <boost/graph/dijkstra_shortest_paths.hpp>
 
 #include "dfnkit/kernel/polygon_intersection.h"
+#include "parallel.h"
 #include "two_scale_steps.h"
 
 namespace dfn::mesher {
@@ -147,7 +149,16 @@ IntersectionReport find_intersections(TwoScaleState& state, const Parameters& pa
   const std::vector<Fracture>& fractures = state.fractures;
   const PairEdges shared_edges = shared_edges_by_pair(state.surfaces);
   const std::vector<Box> boxes = contact_boxes(fractures, parameters);
-  for (std::size_t i = 0; i < fractures.size(); ++i) {
+  // The pairs (i, j > i) of one i per task, into row i; the rows are joined in i order, so
+  // the lists are those of the loop in pair order whatever the thread count.
+  struct Row {
+    std::vector<IntersectionStats> intersections;
+    std::vector<IntersectionPath> paths;
+    std::vector<std::string> warnings;
+  };
+  std::vector<Row> rows(fractures.size());
+  for_each_chunk(fractures.size(), 1, [&](std::size_t i, std::size_t, std::size_t) {
+    Row& row = rows[i];
     for (std::size_t j = i + 1; j < fractures.size(); ++j) {
       if (state.surfaces[i].triangles.empty() || state.surfaces[j].triangles.empty()) continue;
       if (boxes_apart(boxes[i], boxes[j])) continue;
@@ -162,15 +173,20 @@ IntersectionReport find_intersections(TwoScaleState& state, const Parameters& pa
         const auto it = shared_edges.find({i, j});
         if (it == shared_edges.end()) {
           is.problem = "the two surfaces share no edge";
-        } else if (auto path = shortest_path(state.skeleton, it->second, *segment, is, state.warnings); !path.empty()) {
+        } else if (auto path = shortest_path(state.skeleton, it->second, *segment, is, row.warnings); !path.empty()) {
           is.edges = path.size();
-          state.paths.push_back({i, j, std::move(path)});
+          row.paths.push_back({i, j, std::move(path)});
         }
       }
       if (!is.problem.empty())
-        state.warnings.push_back("intersection " + std::to_string(is.i) + "-" + std::to_string(is.j) + ": " + is.problem);
-      report.intersections.push_back(is);
+        row.warnings.push_back("intersection " + std::to_string(is.i) + "-" + std::to_string(is.j) + ": " + is.problem);
+      row.intersections.push_back(is);
     }
+  });
+  for (Row& row : rows) {
+    report.intersections.insert(report.intersections.end(), row.intersections.begin(), row.intersections.end());
+    std::move(row.paths.begin(), row.paths.end(), std::back_inserter(state.paths));
+    std::move(row.warnings.begin(), row.warnings.end(), std::back_inserter(state.warnings));
   }
   return report;
 }

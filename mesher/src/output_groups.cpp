@@ -6,6 +6,8 @@
 #include <map>
 #include <set>
 
+#include "dfnkit/kernel/check.h"
+#include "parallel.h"
 #include "two_scale_steps.h"
 
 namespace dfn::mesher {
@@ -36,6 +38,39 @@ class GroupTable {
   std::map<std::pair<int, int>, std::string> groups_;
 };
 
+// Cells appended per chunk of the parallel fills (a fixed size: the result does not depend
+// on it, the work per task does).
+constexpr std::size_t kCellChunk = 1 << 15;
+
+// Appends n cells of one type, filled in parallel: fill(i, nodes, physical, entity, coarse)
+// writes cell i's nodes and tags. The arrays grow as Mesh::add_cell grows them, once; the
+// coarse ids are kept when the mesh has them or `coarse_ids`.
+template <class Fill>
+void append_cells(Mesh& out, CellType type, std::size_t n, bool coarse_ids, Fill&& fill) {
+  DFN_ASSERT(out.cell_tags.empty(), "the volume mesh has no cell tags");
+  const std::size_t c0 = out.cell_count();
+  const int k = cell_node_count(type);
+  const std::int64_t node0 = out.cell_offsets.back();
+  coarse_ids = coarse_ids || !out.cell_coarse_id.empty();
+  if (coarse_ids && out.cell_coarse_id.empty()) out.cell_coarse_id.assign(c0, -1);
+  out.cell_types.resize(c0 + n, type);
+  out.cell_offsets.resize(c0 + n + 1);
+  out.cell_nodes.resize(std::size_t(node0) + k * n);
+  out.cell_physical.resize(c0 + n);
+  out.cell_entity.resize(c0 + n);
+  if (coarse_ids) out.cell_coarse_id.resize(c0 + n);
+  for_each_chunk(n, kCellChunk, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::size_t c = c0 + i;
+      const std::int64_t at = node0 + std::int64_t(k * (i + 1));
+      out.cell_offsets[c + 1] = at;
+      std::int64_t coarse = -1;
+      fill(i, out.cell_nodes.data() + (at - k), out.cell_physical[c], out.cell_entity[c], coarse);
+      if (coarse_ids) out.cell_coarse_id[c] = coarse;
+    }
+  });
+}
+
 // The domain boundary's triangles by the coarse mesh's boundary tag (0: none), and the
 // coarse skeleton's (faces between coarse elements).
 struct SkeletonTriangles {
@@ -43,21 +78,38 @@ struct SkeletonTriangles {
   std::vector<Tri> skeleton;
 };
 
+// One chunk of faces' triangles: the skeleton's, and the boundary's with their tags.
+struct ChunkTriangles {
+  std::vector<Tri> skeleton;
+  std::vector<std::pair<int, Tri>> boundary;
+};
+
 SkeletonTriangles skeleton_triangles(const SkeletonMesh& sk) {
-  SkeletonTriangles out;
-  out.skeleton.reserve(2 * sk.face_count());
-  std::vector<Tri> tris;
-  for (Index f = 0; f < Index(sk.face_count()); ++f) {
-    const Face& fc = sk.face(f);
-    if (!fc.is_youngest()) continue;
-    if (sk.is_domain_boundary(f)) {
-      tris.clear();
-      face_triangles(fc, tris);
-      auto& v = out.boundary[fc.boundary_physical];
-      v.insert(v.end(), tris.begin(), tris.end());
-    } else if (sk.is_coarse_skeleton(f)) {
-      face_triangles(fc, out.skeleton);
+  constexpr std::size_t kFaceChunk = 1 << 14;
+  std::vector<ChunkTriangles> chunks(chunk_count(sk.face_count(), kFaceChunk));
+  for_each_chunk(sk.face_count(), kFaceChunk, [&](std::size_t k, std::size_t begin, std::size_t end) {
+    ChunkTriangles& out = chunks[k];
+    std::vector<Tri> tris;
+    for (Index f = Index(begin); f < Index(end); ++f) {
+      const Face& fc = sk.face(f);
+      if (!fc.is_youngest()) continue;
+      if (sk.is_domain_boundary(f)) {
+        tris.clear();
+        face_triangles(fc, tris);
+        for (const Tri& t : tris) out.boundary.push_back({fc.boundary_physical, t});
+      } else if (sk.is_coarse_skeleton(f)) {
+        face_triangles(fc, out.skeleton);
+      }
     }
+  });
+  SkeletonTriangles out;  // in chunk order: the faces' order
+  std::size_t n = 0;
+  for (const ChunkTriangles& c : chunks) n += c.skeleton.size();
+  out.skeleton.reserve(n);
+  for (ChunkTriangles& c : chunks) {
+    out.skeleton.insert(out.skeleton.end(), c.skeleton.begin(), c.skeleton.end());
+    for (const auto& [tag, t] : c.boundary) out.boundary[tag].push_back(t);
+    c = {};
   }
   return out;
 }
@@ -81,12 +133,16 @@ void reserve_cells(TwoScaleState& state) {
 // c<k> per coarse element. Entity: the coarse element (1-based).
 void write_volumes(const Mesh& coarse, TwoScaleState& state, bool dfnmesh, GroupTable& groups) {
   const SkeletonMesh& sk = state.skeleton;
-  for (std::size_t t = 0; t < state.tets.size(); ++t) {
-    const Index c = Index(state.tet_coarse[t]);
-    int phys = dfnmesh ? c + 1 : sk.coarse(c).physical;
-    if (!dfnmesh && phys <= 0) phys = 1;
-    state.mesh.add_cell(CellType::Tetrahedron, state.tets[t].data(), phys, c + 1, -1, c);
-  }
+  append_cells(state.mesh, CellType::Tetrahedron, state.tets.size(), true,
+               [&](std::size_t t, std::int64_t* nodes, int& physical, int& entity, std::int64_t& coarse_id) {
+                 const Index c = Index(state.tet_coarse[t]);
+                 int phys = dfnmesh ? c + 1 : sk.coarse(c).physical;
+                 if (!dfnmesh && phys <= 0) phys = 1;
+                 std::copy(state.tets[t].begin(), state.tets[t].end(), nodes);
+                 physical = phys;
+                 entity = c + 1;
+                 coarse_id = c;
+               });
   if (dfnmesh) {
     for (Index c = 0; c < Index(sk.coarse_count()); ++c) groups.name(3, c + 1, coarse_element_name(c));
     return;
@@ -127,10 +183,12 @@ std::vector<int> claim_fracture_tags(TwoScaleState& state, const Parameters& par
 }
 
 void add_triangles(Mesh& out, const std::vector<Tri>& tris, int tag, int entity) {
-  for (const Tri& t : tris) {
-    const std::int64_t n[3] = {t[0], t[1], t[2]};
-    out.add_cell(CellType::Triangle, n, tag, entity);
-  }
+  append_cells(out, CellType::Triangle, tris.size(), false,
+               [&](std::size_t i, std::int64_t* nodes, int& physical, int& ent, std::int64_t&) {
+                 std::copy(tris[i].begin(), tris[i].end(), nodes);
+                 physical = tag;
+                 ent = entity;
+               });
 }
 
 // 2D cells, one entity each: every fracture surface, each boundary tag (untagged: the

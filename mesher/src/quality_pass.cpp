@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "dfnkit/kernel/quality.h"
+#include "parallel.h"
 #include "quality_ops.h"
 #include "two_scale_steps.h"
 
@@ -151,13 +152,15 @@ QualityPassReport improve_quality(TwoScaleState& state, const Parameters& parame
   const double target = parameters.optimize_gamma;
   const auto& nodes = state.mesh.nodes;
   std::vector<double> gamma(state.tets.size());
-  GammaSummary before;
-  for (std::size_t t = 0; t < state.tets.size(); ++t) {
-    const auto& q = state.tets[t];
-    gamma[t] = kernel::tetrahedron_gamma_gmsh(nodes[std::size_t(q[0])], nodes[std::size_t(q[1])],
-                                              nodes[std::size_t(q[2])], nodes[std::size_t(q[3])]);
-    before.add(gamma[t], target);
-  }
+  for_each_chunk(state.tets.size(), std::size_t(1) << 15, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t t = begin; t < end; ++t) {
+      const auto& q = state.tets[t];
+      gamma[t] = kernel::tetrahedron_gamma_gmsh(nodes[std::size_t(q[0])], nodes[std::size_t(q[1])],
+                                                nodes[std::size_t(q[2])], nodes[std::size_t(q[3])]);
+    }
+  });
+  GammaSummary before;  // in order: the sums do not depend on the thread count
+  for (double g : gamma) before.add(g, target);
   r.gamma_min_before = before.min;
   r.gamma_mean_before = before.sum / double(before.count);
   r.below_target_before = before.below_target;

@@ -3,33 +3,69 @@
 
 #include "dfnkit/kernel/quality.h"
 #include "dfnkit/mesher/stats_json.h"
+#include "parallel.h"
 #include "two_scale_steps.h"
 
 namespace dfn::mesher {
 
-QualityReport measure_quality(const TwoScaleState& state) {
+namespace {
+
+// The measures of one chunk of tetrahedra.
+struct ChunkQuality {
+  kernel::QualityHistogram gamma, gamma_at_fractures, gamma_elsewhere, sicn, sicn_at_fractures, sicn_elsewhere;
+};
+
+// Tetrahedra per chunk of measure_quality: the histograms' sums are rounded chunk by chunk,
+// then chunk after chunk, whatever the thread count.
+constexpr std::size_t kQualityChunk = 1 << 14;
+
+void measure_chunk(const TwoScaleState& state, const std::vector<char>& on_fracture, std::size_t begin,
+                   std::size_t end, ChunkQuality& q) {
   const auto& nodes = state.mesh.nodes;
-  std::vector<char> on_fracture(nodes.size(), 0);
-  for (const FractureSurface& s : state.surfaces)
-    for (const Tri& t : s.triangles)
-      for (Index v : t) on_fracture[std::size_t(v)] = 1;
-  kernel::QualityHistogram hist;
-  QualityReport report;
-  for (const auto& t : state.tets) {
+  for (std::size_t k = begin; k < end; ++k) {
+    const auto& t = state.tets[k];
     const auto& a = nodes[t[0]];
     const auto& b = nodes[t[1]];
     const auto& c = nodes[t[2]];
     const auto& d = nodes[t[3]];
     const double gamma = kernel::tetrahedron_gamma_gmsh(a, b, c, d), sicn = kernel::tetrahedron_sicn_gmsh(a, b, c, d);
-    hist.add(gamma);
-    report.sicn.add_signed(sicn);
+    q.gamma.add(gamma);
+    q.sicn.add_signed(sicn);
     const bool touches = on_fracture[t[0]] || on_fracture[t[1]] || on_fracture[t[2]] || on_fracture[t[3]];
-    (touches ? report.gamma_at_fractures : report.gamma_elsewhere).add(gamma);
-    (touches ? report.sicn_at_fractures : report.sicn_elsewhere).add_signed(sicn);
+    (touches ? q.gamma_at_fractures : q.gamma_elsewhere).add(gamma);
+    (touches ? q.sicn_at_fractures : q.sicn_elsewhere).add_signed(sicn);
   }
-  report.gamma_min = hist.min();
-  report.gamma_mean = hist.mean();
-  for (int k = 0; k < 20; ++k) report.gamma_histogram[k] = hist.bin(k);
+}
+
+}  // namespace
+
+QualityReport measure_quality(const TwoScaleState& state) {
+  std::vector<char> on_fracture(state.mesh.nodes.size(), 0);
+  for (const FractureSurface& s : state.surfaces)
+    for (const Tri& t : s.triangles)
+      for (Index v : t) on_fracture[std::size_t(v)] = 1;
+  std::vector<ChunkQuality> chunks(chunk_count(state.tets.size(), kQualityChunk));
+  for_each_chunk(state.tets.size(), kQualityChunk, [&](std::size_t k, std::size_t begin, std::size_t end) {
+    measure_chunk(state, on_fracture, begin, end, chunks[k]);
+  });
+  ChunkQuality all;
+  for (const ChunkQuality& q : chunks) {  // in chunk order: the same sums for any thread count
+    all.gamma.merge(q.gamma);
+    all.gamma_at_fractures.merge(q.gamma_at_fractures);
+    all.gamma_elsewhere.merge(q.gamma_elsewhere);
+    all.sicn.merge(q.sicn);
+    all.sicn_at_fractures.merge(q.sicn_at_fractures);
+    all.sicn_elsewhere.merge(q.sicn_elsewhere);
+  }
+  QualityReport report;
+  report.gamma_at_fractures = all.gamma_at_fractures;
+  report.gamma_elsewhere = all.gamma_elsewhere;
+  report.sicn = all.sicn;
+  report.sicn_at_fractures = all.sicn_at_fractures;
+  report.sicn_elsewhere = all.sicn_elsewhere;
+  report.gamma_min = all.gamma.min();
+  report.gamma_mean = all.gamma.mean();
+  for (int k = 0; k < 20; ++k) report.gamma_histogram[k] = all.gamma.bin(k);
   return report;
 }
 

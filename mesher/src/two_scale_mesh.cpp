@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "dfnkit/kernel/error.h"
+#include "parallel.h"
 #include "two_scale_steps.h"
 
 namespace dfn::mesher {
@@ -114,9 +115,8 @@ std::size_t peak_rss_bytes() {
   return std::size_t(usage.ru_maxrss) * 1024;
 }
 
-}  // namespace
-
-TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list, const Parameters& parameters) {
+// The steps in order (inside the thread arena).
+TwoScaleResult run_steps(const Mesh& coarse, const FractureList& list, const Parameters& parameters) {
   TwoScaleResult result;
   TwoScaleStats& st = result.stats;
   TwoScaleState state;
@@ -152,6 +152,14 @@ TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list
   st.warnings = std::move(state.warnings);
   result.mesh = std::move(state.mesh);
   return result;
+}
+
+}  // namespace
+
+TwoScaleResult build_two_scale_mesh(const Mesh& coarse, const FractureList& list, const Parameters& parameters) {
+  if (parameters.threads < 0)
+    throw kernel::InputError("threads is " + std::to_string(parameters.threads) + "; give 0 (all cores) or more");
+  return in_thread_arena(parameters.threads, [&] { return run_steps(coarse, list, parameters); });
 }
 
 namespace {

@@ -2,8 +2,11 @@
 // no fracture touched is split by table (tetrahedral_split.h); any other polyhedron is
 // tiled by the cones from its best apex (a shell vertex, or an interior point) or meshed by
 // TetGen, whichever has the better worst gamma.
+#include <oneapi/tbb/enumerable_thread_specific.h>
+
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <optional>
 #include <unordered_map>
 
@@ -12,6 +15,7 @@
 #include "dfnkit/kernel/quality.h"
 #include "dfnkit/mesher/tetrahedral_split.h"
 #include "dfnkit/tetgen/tetrahedralize_shell.h"
+#include "parallel.h"
 #include "two_scale_steps.h"
 
 namespace dfn::mesher {
@@ -227,7 +231,7 @@ std::optional<tetgen::TetMesh> tetgen_mesh(const tetgen::Shell& ts, const ConeTi
   return tm;
 }
 
-// Buffers reused from one polyhedron to the next.
+// Buffers reused from one polyhedron to the next (one set per thread).
 struct Scratch {
   TetSplitOutput split;
   std::vector<std::int64_t> ids;
@@ -236,31 +240,51 @@ struct Scratch {
   std::vector<Tri> tris;
   std::unordered_map<Index, std::int32_t> local;
   std::vector<Index> global;  // shell point -> skeleton node
+  std::vector<std::int64_t> map;  // TetGen point -> node
   tetgen::TetrahedralizeOptions tetgen;
 };
 
-void add_tet(TwoScaleState& state, const std::array<std::int64_t, 4>& tet, Index coarse) {
-  state.tets.push_back(tet);
-  state.tet_coarse.push_back(coarse);
-}
+// What one chunk of polyhedra made, in polyhedron order: its tetrahedra and their coarse
+// elements, and its new nodes (centres, Steiner points), which its tetrahedra name as
+// -1 - k (the chunk's k-th) until they are numbered in chunk order (append_chunks). The
+// first failure stops the chunk.
+struct ChunkVolumes {
+  std::vector<std::array<std::int64_t, 4>> tets;
+  std::vector<std::int64_t> tet_coarse;
+  std::vector<kernel::Point3> nodes;
+  VolumeReport report;
+  std::exception_ptr failure;
+
+  void clear() {
+    tets.clear();
+    tet_coarse.clear();
+    nodes.clear();
+    report = {};
+    failure = nullptr;
+  }
+  std::int64_t new_node(const kernel::Point3& x) {
+    nodes.push_back(x);
+    return -std::int64_t(nodes.size());
+  }
+  void add_tet(const std::array<std::int64_t, 4>& tet, Index coarse) {
+    tets.push_back(tet);
+    tet_coarse.push_back(coarse);
+  }
+};
 
 // An untouched coarse cell by its table, with the centre node when the table needs one.
-void split_untouched(TwoScaleState& state, const Polyhedron& ph, Scratch& s) {
-  const CoarseElement& el = state.skeleton.coarse(ph.coarse);
+void split_untouched(const SkeletonMesh& sk, const Polyhedron& ph, Scratch& s, ChunkVolumes& out) {
+  const CoarseElement& el = sk.coarse(ph.coarse);
   const int n = cell_node_count(el.topology);
   s.ids.assign(el.nodes.begin(), el.nodes.begin() + n);
   s.corners.clear();
-  for (int k = 0; k < n; ++k) s.corners.push_back(state.skeleton.node(el.nodes[k]));
+  for (int k = 0; k < n; ++k) s.corners.push_back(sk.node(el.nodes[k]));
   split_cell_into_tetrahedra(el.topology, s.ids, s.corners, s.split);
-  std::int64_t centre = -1;
-  if (s.split.uses_centre) {
-    centre = std::int64_t(state.mesh.nodes.size());
-    state.mesh.nodes.push_back(s.split.centre);
-  }
+  const std::int64_t centre = s.split.uses_centre ? out.new_node(s.split.centre) : 0;
   for (int t = 0; t < s.split.tet_count; ++t) {
     std::array<std::int64_t, 4> tet;
     for (int k = 0; k < 4; ++k) tet[k] = s.split.tets[t][k] == n ? centre : s.ids[s.split.tets[t][k]];
-    add_tet(state, tet, ph.coarse);
+    out.add_tet(tet, ph.coarse);
   }
 }
 
@@ -284,34 +308,95 @@ tetgen::Shell local_shell(const SkeletonMesh& sk, Index p, Scratch& s) {
 }
 
 // The cones of the tiling, to a new node at its centre or to its shell vertex apex.
-void add_cones(TwoScaleState& state, const Polyhedron& ph, const tetgen::Shell& ts, const ConeTiling& cones,
-               const std::vector<Index>& global) {
-  Index c = -1;
-  if (cones.use_centre) {
-    c = Index(state.mesh.nodes.size());
-    state.mesh.nodes.push_back(cones.centre);
-  }
+void add_cones(const Polyhedron& ph, const tetgen::Shell& ts, const ConeTiling& cones, const std::vector<Index>& global,
+               ChunkVolumes& out) {
+  const std::int64_t c = cones.use_centre ? out.new_node(cones.centre) : std::int64_t(global[cones.apex]);
   for (const auto& t : ts.triangles) {
     if (!cones.use_centre && (t[0] == cones.apex || t[1] == cones.apex || t[2] == cones.apex)) continue;
-    add_tet(state, {global[t[0]], global[t[2]], global[t[1]], cones.use_centre ? c : global[cones.apex]}, ph.coarse);
+    out.add_tet({global[t[0]], global[t[2]], global[t[1]], c}, ph.coarse);
   }
 }
 
 // TetGen's tetrahedra, its Steiner points as new nodes (counted in the report).
-void add_tetgen(TwoScaleState& state, const Polyhedron& ph, const tetgen::TetMesh& tm, const std::vector<Index>& global,
-                VolumeReport& report) {
-  std::vector<std::int64_t> map(tm.points.size());
+void add_tetgen(const Polyhedron& ph, const tetgen::TetMesh& tm, Scratch& s, ChunkVolumes& out) {
+  s.map.resize(tm.points.size());
   for (std::size_t k = 0; k < tm.points.size(); ++k) {
     if (std::int32_t(k) < tm.shell_point_count) {
-      map[k] = global[k];
+      s.map[k] = s.global[k];
     } else {
-      map[k] = std::int64_t(state.mesh.nodes.size());
-      state.mesh.nodes.push_back(tm.points[k]);
-      ++report.steiner_points;
+      s.map[k] = out.new_node(tm.points[k]);
+      ++out.report.steiner_points;
     }
   }
-  for (const auto& t : tm.tets) add_tet(state, {map[t[0]], map[t[1]], map[t[2]], map[t[3]]}, ph.coarse);
+  for (const auto& t : tm.tets) out.add_tet({s.map[t[0]], s.map[t[1]], s.map[t[2]], s.map[t[3]]}, ph.coarse);
 }
+
+// One alive polyhedron: by table, by cones or by TetGen.
+void mesh_polyhedron(const SkeletonMesh& sk, Index p, const Parameters& parameters, Scratch& s, ChunkVolumes& out) {
+  const Polyhedron& ph = sk.polyhedron(p);
+  VolumeReport& report = out.report;
+  ++report.polyhedra;
+  if (!ph.convex) ++report.non_convex_polyhedra;
+  if (untouched(sk, p)) {
+    split_untouched(sk, ph, s, out);
+    ++report.untouched_elements;
+    return;
+  }
+  const tetgen::Shell ts = local_shell(sk, p, s);
+  const ConeTiling cones = best_cone_tiling(ts, parameters);
+  if (const auto tm = tetgen_mesh(ts, cones, ph, s.tetgen)) {
+    add_tetgen(ph, *tm, s, out);
+    ++report.tetgen_polyhedra;
+  } else {
+    add_cones(ph, ts, cones, s.global, out);
+    ++(cones.use_centre ? report.centre_star_polyhedra : report.star_polyhedra);
+  }
+}
+
+void add_counts(VolumeReport& into, const VolumeReport& r) {
+  into.polyhedra += r.polyhedra;
+  into.non_convex_polyhedra += r.non_convex_polyhedra;
+  into.untouched_elements += r.untouched_elements;
+  into.tetgen_polyhedra += r.tetgen_polyhedra;
+  into.star_polyhedra += r.star_polyhedra;
+  into.centre_star_polyhedra += r.centre_star_polyhedra;
+  into.steiner_points += r.steiner_points;
+}
+
+// The chunks' tetrahedra and new nodes after the state's, in chunk order: the numbering a
+// run over the polyhedra in order gives. The first failed chunk's failure is rethrown.
+void append_chunks(std::vector<ChunkVolumes>& chunks, std::size_t count, TwoScaleState& state, VolumeReport& report) {
+  for (std::size_t k = 0; k < count; ++k)
+    if (chunks[k].failure) std::rethrow_exception(chunks[k].failure);
+  std::vector<std::size_t> tet_at(count + 1), node_at(count + 1);
+  tet_at[0] = state.tets.size();
+  node_at[0] = state.mesh.nodes.size();
+  for (std::size_t k = 0; k < count; ++k) {
+    tet_at[k + 1] = tet_at[k] + chunks[k].tets.size();
+    node_at[k + 1] = node_at[k] + chunks[k].nodes.size();
+    add_counts(report, chunks[k].report);
+  }
+  state.tets.resize(tet_at[count]);
+  state.tet_coarse.resize(tet_at[count]);
+  state.mesh.nodes.resize(node_at[count]);
+  for_each_chunk(count, 1, [&](std::size_t k, std::size_t, std::size_t) {
+    const ChunkVolumes& c = chunks[k];
+    const std::int64_t first_node = std::int64_t(node_at[k]);
+    for (std::size_t t = 0; t < c.tets.size(); ++t) {  // bounded: the chunk's tetrahedra
+      std::array<std::int64_t, 4> tet = c.tets[t];
+      for (auto& v : tet)
+        if (v < 0) v = first_node + (-1 - v);
+      state.tets[tet_at[k] + t] = tet;
+    }
+    std::copy(c.tet_coarse.begin(), c.tet_coarse.end(), state.tet_coarse.begin() + std::ptrdiff_t(tet_at[k]));
+    std::copy(c.nodes.begin(), c.nodes.end(), state.mesh.nodes.begin() + std::ptrdiff_t(node_at[k]));
+  });
+}
+
+// Polyhedra per chunk, and chunks per wave: a wave's chunks are meshed in parallel, then
+// appended, so that the buffers hold one wave, not the whole mesh twice.
+constexpr std::size_t kChunkPolyhedra = 512;
+constexpr std::size_t kWaveChunks = 64;
 
 }  // namespace
 
@@ -322,27 +407,25 @@ VolumeReport mesh_volumes(TwoScaleState& state, const Parameters& parameters) {
   // Sized once: growing vectors of millions of entries costs copies and fresh pages.
   state.tets.reserve(6 * sk.coarse_count() + 64);
   state.tet_coarse.reserve(6 * sk.coarse_count() + 64);
-  Scratch s;
-  s.tetgen.quality = parameters.quality;
-  for (Index p = 0; p < Index(sk.polyhedron_count()); ++p) {
-    const Polyhedron& ph = sk.polyhedron(p);
-    if (!ph.alive) continue;
-    ++report.polyhedra;
-    if (!ph.convex) ++report.non_convex_polyhedra;
-    if (untouched(sk, p)) {
-      split_untouched(state, ph, s);
-      ++report.untouched_elements;
-      continue;
-    }
-    const tetgen::Shell ts = local_shell(sk, p, s);
-    const ConeTiling cones = best_cone_tiling(ts, parameters);
-    if (const auto tm = tetgen_mesh(ts, cones, ph, s.tetgen)) {
-      add_tetgen(state, ph, *tm, s.global, report);
-      ++report.tetgen_polyhedra;
-    } else {
-      add_cones(state, ph, ts, cones, s.global);
-      ++(cones.use_centre ? report.centre_star_polyhedra : report.star_polyhedra);
-    }
+  Scratch exemplar;
+  exemplar.tetgen.quality = parameters.quality;
+  tbb::enumerable_thread_specific<Scratch> scratch(exemplar);
+  std::vector<ChunkVolumes> chunks(kWaveChunks);
+  const std::size_t n = sk.polyhedron_count(), wave = kChunkPolyhedra * kWaveChunks;
+  for (std::size_t first = 0; first < n; first += wave) {  // bounded: n / wave waves
+    const std::size_t size = std::min(wave, n - first);
+    for_each_chunk(size, kChunkPolyhedra, [&](std::size_t k, std::size_t begin, std::size_t end) {
+      ChunkVolumes& out = chunks[k];
+      out.clear();
+      Scratch& s = scratch.local();
+      try {
+        for (std::size_t p = first + begin; p < first + end; ++p)
+          if (sk.polyhedron(Index(p)).alive) mesh_polyhedron(sk, Index(p), parameters, s, out);
+      } catch (...) {
+        out.failure = std::current_exception();
+      }
+    });
+    append_chunks(chunks, chunk_count(size, kChunkPolyhedra), state, report);
   }
   return report;
 }

@@ -25,11 +25,12 @@ def _triple(value, name):
 def mesh(fractures=None, box=None, cells=None, cell_type="hex", coarse=None, pre_refine=0, limit=None,
          tol_dist=None, tol_angle=None, min_dihedral=None, names="dfnkit", quality=False, optimize=True,
          optimize_passes=None, optimize_gamma=None, allow_partial=False, allow_no_fractures=False,
-         planarity_tol=None, project_to_plane=0.0, progress=None, warn=True):
+         planarity_tol=None, project_to_plane=0.0, progress=None, warn=True, threads=0):
     """The two-scale mesh of a coarse mesh (``coarse`` path, else ``box`` (x0, y0, z0, x1, y1, z1)
     with ``cells`` (nx, ny, nz) of ``cell_type`` hex/tet/prism/pyramid, else the fractures'
     domain) with ``fractures`` (Fractures, a path, or a list of (n, 3) arrays) inserted, as
-    `dfnconvert mesh` makes it. Raises dfnkit.InputError with dfnconvert's messages; a fracture
+    `dfnconvert mesh` makes it, on ``threads`` worker threads (0: all cores; the same mesh for
+    any count). Raises dfnkit.InputError with dfnconvert's messages; a fracture
     with no or a partial surface is an error unless allow_partial. Returns a dfnkit.Mesh."""
     fr = as_fractures(fractures, planarity_tol, project_to_plane)
     if box is not None:
@@ -40,7 +41,7 @@ def mesh(fractures=None, box=None, cells=None, cell_type="hex", coarse=None, pre
     result, coarse_mesh, used = _dfnkit.mesh(
         fr._h if fr is not None else None, box, _triple(cells, "cells"), cell_type, coarse_path, int(pre_refine),
         limit or "", tol_dist, tol_angle, min_dihedral, names, quality, optimize, optimize_passes, optimize_gamma,
-        allow_partial, allow_no_fractures, progress)
+        allow_partial, allow_no_fractures, progress, int(threads))
     m = Mesh(result, coarse=Mesh(coarse_mesh), fractures=Fractures(used),
              parameters={"tol_dist": tol_dist, "tol_angle": tol_angle, "names": names, "limit": limit})
     if warn:

@@ -139,7 +139,7 @@ void bind_mesher(py::module_& m) {
          std::string cell_type, std::string coarse, int pre_refine, std::string limit, std::optional<double> tol_dist,
          std::optional<double> tol_angle, std::optional<double> min_dihedral, std::string names, bool quality,
          bool optimize, std::optional<int> optimize_passes, std::optional<double> optimize_gamma, bool allow_partial,
-         bool allow_no_fractures, std::function<void(const std::string&)> progress) {
+         bool allow_no_fractures, std::function<void(const std::string&)> progress, int threads) {
         MeshArguments a;
         a.fractures = std::move(fractures);
         a.box = box;
@@ -162,6 +162,8 @@ void bind_mesher(py::module_& m) {
         p.optimize = optimize;
         if (optimize_passes) p.optimize_passes = *optimize_passes;
         if (optimize_gamma) p.optimize_gamma = *optimize_gamma;
+        if (threads < 0) throw dfn::kernel::InputError("threads must be 0 (all cores) or more");
+        p.threads = threads;
         if (progress)
           p.progress = [progress](const std::string& line) {
             py::gil_scoped_acquire gil;
@@ -174,7 +176,8 @@ void bind_mesher(py::module_& m) {
       py::arg("fractures"), py::arg("box"), py::arg("cells"), py::arg("cell_type"), py::arg("coarse"),
       py::arg("pre_refine"), py::arg("limit"), py::arg("tol_dist"), py::arg("tol_angle"), py::arg("min_dihedral"),
       py::arg("names"), py::arg("quality"), py::arg("optimize"), py::arg("optimize_passes"),
-      py::arg("optimize_gamma"), py::arg("allow_partial"), py::arg("allow_no_fractures"), py::arg("progress"));
+      py::arg("optimize_gamma"), py::arg("allow_partial"), py::arg("allow_no_fractures"), py::arg("progress"),
+      py::arg("threads") = 0);
 }
 
 }  // namespace dfnkit_python

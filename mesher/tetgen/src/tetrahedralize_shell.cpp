@@ -10,6 +10,7 @@
 #include <csetjmp>
 #include <csignal>
 #include <sys/time.h>
+#include <ctime>
 #include <cstdio>
 #include <fcntl.h>
 #include <unistd.h>
@@ -298,6 +299,11 @@ void release_after_failure(tetgenmesh* m) {
 // The same way out serves two more failures of TetGen 1.5 seen on degenerate shells: a loop
 // that does not end (in recoversegments; a CPU-time limit, SIGVTALRM, bounds every run) and a
 // segmentation fault (in recoverboundary) inside its own pools.
+// The limit is the CPU time of the calling thread (a POSIX timer on its own clock, whose
+// signal goes to that thread), so that other threads' work neither shortens it nor receives
+// its signal. A SIGSEGV or SIGABRT of another thread during a run is not TetGen's: the
+// handler restores the default action, and the signal, raised again, ends the process as
+// it would have.
 // CPU time one TetGen run may take: 1 s, and 1 ms more per shell triangle, at most 10 s.
 // The shells are one polyhedron each (tens to a few thousand triangles), which TetGen
 // meshes in milliseconds; a run this long is stuck (a stuck run cost the full 10 s before,
@@ -308,8 +314,12 @@ long tetgen_cpu_microseconds(std::size_t triangles) {
 thread_local sigjmp_buf* abort_target = nullptr;
 thread_local volatile std::sig_atomic_t abort_signal = 0;
 extern "C" void jump_out_of_tetgen(int sig) {
+  if (!abort_target) {  // another thread's signal
+    if (sig != SIGVTALRM) std::signal(sig, SIG_DFL);
+    return;
+  }
   abort_signal = sig;
-  if (abort_target) siglongjmp(*abort_target, 1);
+  siglongjmp(*abort_target, 1);
 }
 std::vector<tetgenmesh*>& abandoned() {
   static std::vector<tetgenmesh*> meshes;
@@ -341,19 +351,24 @@ class AbortTrap {
     sigaction(SIGVTALRM, &sa, &previous_alarm_);
     abort_signal = 0;
     abort_target = target;
-    itimerval limit{};
-    limit.it_value.tv_sec = cpu_microseconds / 1'000'000;
-    limit.it_value.tv_usec = cpu_microseconds % 1'000'000;
-    setitimer(ITIMER_VIRTUAL, &limit, &previous_timer_);
+    sigevent ev{};
+    ev.sigev_notify = SIGEV_THREAD_ID;
+    ev.sigev_signo = SIGVTALRM;
+    ev._sigev_un._tid = ::gettid();  // glibc 2.36 names it sigev_notify_thread_id in man pages only
+    if (timer_create(CLOCK_THREAD_CPUTIME_ID, &ev, &timer_) == 0) {
+      has_timer_ = true;
+      itimerspec limit{};
+      limit.it_value.tv_sec = cpu_microseconds / 1'000'000;
+      limit.it_value.tv_nsec = (cpu_microseconds % 1'000'000) * 1000;
+      timer_settime(timer_, 0, &limit, nullptr);
+    }
   }
   ~AbortTrap() {
-    itimerval off{};
-    setitimer(ITIMER_VIRTUAL, &off, nullptr);
+    if (has_timer_) timer_delete(timer_);
     abort_target = nullptr;
     sigaction(SIGVTALRM, &previous_alarm_, nullptr);
     sigaction(SIGSEGV, &previous_segv_, nullptr);
     sigaction(SIGABRT, &previous_, nullptr);
-    setitimer(ITIMER_VIRTUAL, &previous_timer_, nullptr);
     std::fflush(stdout);
     std::fflush(stderr);
     if (saved_out_ >= 0) {
@@ -370,7 +385,8 @@ class AbortTrap {
 
  private:
   struct sigaction previous_ {}, previous_segv_ {}, previous_alarm_ {};
-  itimerval previous_timer_{};
+  timer_t timer_{};
+  bool has_timer_ = false;
   int saved_out_ = -1, saved_err_ = -1;
 };
 

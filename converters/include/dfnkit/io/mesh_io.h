@@ -45,6 +45,8 @@ struct MeshWriteOptions {
   bool ascii = false;
   VtuCompression vtu_compression = VtuCompression::None;
   std::function<void(double)> progress;
+  /// Threads of the .msh writer (0: all cores); the bytes are the same for any.
+  int threads = 0;
 };
 
 /// Reads a mesh in any supported format (detected from the content).

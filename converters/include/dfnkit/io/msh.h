@@ -75,6 +75,8 @@ struct MshWriteOptions {
   bool binary = false;
   /// Optional progress report (fraction of nodes and elements written). Empty = none.
   ProgressCallback progress;
+  /// Threads formatting the long sections (0: all cores); the bytes are the same for any.
+  int threads = 0;
 };
 
 /// Reads a Gmsh .msh file of version 2.2 (also 2.0 and 2.1, which share its layout) or 4.1,

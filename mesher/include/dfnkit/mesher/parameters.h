@@ -72,6 +72,10 @@ struct Parameters {
   /// the goals (issue 10: at most 1 % below 0.1): 0.3 also raises the mean but costs about
   /// four times as much on thesis Table 4.2 (docs/benchmarks.md).
   double optimize_gamma = 0.1;
+  /// Count: worker threads of the parallel stages (contacts, volume meshing, output groups,
+  /// quality measure; docs/mesher.md), which run in an arena of this many; 0: all cores.
+  /// The mesh and the stats (but their times and memory) are the same for every value.
+  int threads = 0;
   /// Called with a short line at each stage and after each fracture (may be empty).
   std::function<void(const std::string&)> progress;
 };
