@@ -84,3 +84,14 @@ def test_missing_files(tmp_path):
     m = dfnkit.mesh(box=(0, 0, 0, 1, 1, 1), fractures=[SQUARE])
     with pytest.raises(dfnkit.Error, match="unknown|extension|\\.txt"):
         m.write(tmp_path / "m.txt")
+
+
+def test_threads_give_the_same_mesh_and_a_negative_count_is_refused(data_dir):
+    csv = str(data_dir / "berre2021" / "csv" / "case2.csv")
+    one = dfnkit.mesh(fractures=csv, cells=(5, 5, 5), cell_type="tet", tol_dist=0.1, tol_angle=0.1, threads=1)
+    two = dfnkit.mesh(fractures=csv, cells=(5, 5, 5), cell_type="tet", tol_dist=0.1, tol_angle=0.1, threads=2)
+    for a, b in ((one.points, two.points), (one.cell_nodes, two.cell_nodes), (one.cell_physical, two.cell_physical),
+                 (one.coarse_ids, two.coarse_ids)):
+        assert a.tobytes() == b.tobytes()
+    with pytest.raises(dfnkit.InputError, match="threads"):
+        dfnkit.mesh(fractures=csv, cells=2, threads=-1)
