@@ -5,6 +5,7 @@
 #include "dfnkit/io/fracture_json.h"
 #include "dfnkit/io/two_scale_check.h"
 #include "dfnkit/kernel/error.h"
+#include "dfnkit/mesher/stats_json.h"
 #include "dfnkit/mesher/two_scale_mesh.h"
 
 using namespace dfn;
@@ -653,4 +654,32 @@ TEST_CASE("three fractures in one plane up to rounding at TolDist 0: meshed with
   INFO(io::format_report(report));
   CHECK(report.ok());
   CHECK(incomplete_fractures(list, r.stats).empty());
+}
+
+namespace {
+// The stats without what differs from run to run: wall seconds and memory.
+nlohmann::ordered_json without_timing(nlohmann::ordered_json j) {
+  j.erase("seconds");
+  j.erase("peak_memory_bytes");
+  j["quality_pass"].erase("seconds");
+  for (auto& f : j["fractures"]) f.erase("seconds");
+  return j;
+}
+}  // namespace
+
+TEST_CASE("threads: Berre case 3 in prisms gives the same mesh and stats on 1 and 3 threads, and -1 is refused") {
+  const io::Mesh coarse = box(io::CellType::Prism, 5, 11, 5, {0, 0, 0}, {1, 2.25, 1});
+  const io::FractureList list = io::read_fractures(std::string(DFNKIT_TEST_DATA) + "/berre2021/csv/case3.csv");
+  Parameters p;
+  p.tol_dist = 0.0022;
+  p.tol_angle = 0.012;
+  p.threads = 1;
+  const TwoScaleResult one = build_two_scale_mesh(coarse, list, p);
+  p.threads = 3;
+  const TwoScaleResult three = build_two_scale_mesh(coarse, list, p);
+  CHECK(one.stats.tetgen_polyhedra > 0);
+  CHECK(one.mesh == three.mesh);
+  CHECK(without_timing(stats_json(one.stats)) == without_timing(stats_json(three.stats)));
+  p.threads = -1;
+  CHECK_THROWS_AS(build_two_scale_mesh(coarse, list, p), kernel::InputError);
 }
