@@ -6,6 +6,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 set(_dfnkit_mesher_sources
   src/skeleton_mesh.cpp
+  src/skeleton_index.cpp
   src/fracture_insertion.cpp
   src/overlap_checks.cpp
   src/cut_ribs.cpp

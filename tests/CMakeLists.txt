@@ -136,6 +136,9 @@ endforeach()
 # The quality pass: white-box tests of its operations, through the mesher's private headers.
 dfnkit_add_test(quality_pass dfnkit::mesher dfnkit::converters)
 target_include_directories(test_quality_pass PRIVATE ${PROJECT_SOURCE_DIR}/mesher/src)
+# The spatial index over the skeleton, against brute force (private header too).
+dfnkit_add_test(skeleton_index dfnkit::mesher dfnkit::converters)
+target_include_directories(test_skeleton_index PRIVATE ${PROJECT_SOURCE_DIR}/mesher/src)
 
 # The layout rules of docs/architecture.md (layers, file and function sizes, no path beside the
 # repository), on the tracked files.

@@ -586,7 +586,9 @@ TEST_CASE("a small triangle inside one hexahedron: extended takes the cell's sec
     require_valid(sk);
     CHECK(f.no_rib_crossing);
     CHECK(f.in_bounds_ribs == 0);
-    CHECK(f.straddling_ribs == 9);
+    // The plane crosses 9 ribs, none of them near the triangle's box: the count is of the
+    // straddling ribs the insertion tested (docs/mesher.md, "The spatial index").
+    CHECK(f.straddling_ribs == 0);
     CHECK(f.cut_polyhedra == 1);
     CHECK(f.warnings.empty());
     CHECK(total_volume(sk) == Approx(1.0).epsilon(1e-13));

@@ -20,8 +20,8 @@ void surface_leaves(const SkeletonMesh& m, const Fracture& f, std::vector<Index>
 template <class Outside>
 bool ribs_across(const SkeletonMesh& m, Scratch& s, const std::vector<Index>& surface, const Outside& outside,
                  std::vector<Index>& ribs) {
-  std::vector<std::uint8_t> listed(m.rib_count(), 0);
-  s.face_in_cut_shell.assign(m.face_count(), 0);
+  s.rib_listed.clear();
+  s.face_in_cut_shell.clear();
   bool any_outside = false;
   for (Index g : surface) {
     const Face& fc = m.face(g);
@@ -32,13 +32,14 @@ bool ribs_across(const SkeletonMesh& m, Scratch& s, const std::vector<Index>& su
       any_outside |= oa || ob;
       if (oa == ob) continue;
       ++cuts;
-      if (!listed[r]) {
-        listed[r] = 1;
+      if (!s.rib_listed[r]) {
+        s.rib_listed.set(r, 1);
         ribs.push_back(r);
       }
     }
-    if (cuts == 2) s.face_in_cut_shell[g] = 1;
+    if (cuts == 2) s.face_in_cut_shell.set(g, 1);
   }
+  s.rib_listed.clear();
   std::sort(ribs.begin(), ribs.end());
   return any_outside;
 }
@@ -47,7 +48,7 @@ bool ribs_across(const SkeletonMesh& m, Scratch& s, const std::vector<Index>& su
 // `on_cut`, count as inside).
 template <class Outside>
 std::vector<Index> pieces_inside(const SkeletonMesh& m, const std::vector<Index>& surface,
-                                 const std::vector<std::uint8_t>& on_cut, const Outside& outside) {
+                                 const SparseArray<std::uint8_t>& on_cut, const Outside& outside) {
   std::vector<Index> kept, leaves;
   for (Index g : surface) {
     leaves.clear();
@@ -78,16 +79,17 @@ void recover_edge(SkeletonMesh& m, Fracture& f, Scratch& s, const InsertionOptio
     const Side sd = plane.classify(m.node(node));
     return sd != Side::On && sd != inside;
   };
-  split_alternating_quads(m, outside);
+  split_alternating_quads(m, *s.index, plane, outside);
   surface_leaves(m, f, surface);
   std::vector<Index> ribs;
   if (!ribs_across(m, s, surface, outside, ribs)) return;
   // Binary sides against this plane: "outside" above, the rest below, so the crossing
   // points are found as for the fracture plane.
   conform_to_cut(m, f, s, plane, ribs, options, nullptr);
-  std::vector<std::uint8_t> on_cut(m.node_count(), 0);
-  for (Index r : ribs) on_cut[s.rib_point[r]] = 1;
-  f.surface = pieces_inside(m, surface, on_cut, outside);
+  s.node_mark.clear();
+  for (Index r : ribs) s.node_mark.set(s.rib_point[r], 1);
+  f.surface = pieces_inside(m, surface, s.node_mark, outside);
+  s.node_mark.clear();
 }
 
 }  // namespace

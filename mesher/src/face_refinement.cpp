@@ -93,9 +93,15 @@ std::vector<FaceChild> split_face_with(const PointAt& at, const std::vector<Inde
 // can have its corners alternate sides of a plane: all four ribs straddle it, which no cut
 // pattern covers. Such youngest quadrilaterals are split first into two triangles along
 // the smallest-id diagonal (the rule the volume mesh uses).
-void split_alternating_quads(SkeletonMesh& m, const std::function<bool(Index)>& is_above) {
-  const Index faces = Index(m.face_count());
-  for (Index g = 0; g < faces; ++g) {
+void split_alternating_quads(SkeletonMesh& m, SkeletonIndex& index, const kernel::PlaneClassifier& plane,
+                             const std::function<bool(Index)>& is_above) {
+  // Only a quadrilateral that may alternate (not exactly planar and strictly convex) can,
+  // and its box then meets the plane: the index's candidates near the plane are all there
+  // is to test. They are split in increasing order, as a pass over every face would.
+  index.update(m);
+  std::vector<Index> quads;
+  index.quads_near_plane(plane, quads);
+  for (Index g : quads) {
     const Face& fc = m.face(g);
     if (!fc.is_youngest() || fc.corner_count() != 4) continue;
     const bool a0 = is_above(fc.nodes[0]), a1 = is_above(fc.nodes[1]), a2 = is_above(fc.nodes[2]),
@@ -134,7 +140,7 @@ bool face_cut_loop(const SkeletonMesh& m, const Scratch& s, Index g, std::vector
     loop.push_back(fc.nodes[k]);
     on_edge.push_back(0);
     const Index r = fc.ribs[k];
-    if (r < Index(s.rib_point.size()) && s.rib_point[r] != kNone) {
+    if (s.rib_point[r] != kNone) {
       if (cuts < 2) cut[cuts] = r;
       ++cuts;
       if (s.rib_new[r]) {
@@ -178,7 +184,7 @@ void refine_intersected_faces(SkeletonMesh& m, Fracture& f, Scratch& s, const st
 
 Index conform_to_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const kernel::PlaneClassifier& plane,
                      const std::vector<Index>& ribs, const InsertionOptions& options,
-                     const std::vector<std::uint8_t>* on_surface) {
+                     const NodeFlags* on_surface) {
   decide_intersection_points(m, plane, s, ribs, options.tol_dist, on_surface);
   const std::vector<Index> faces = intersected_faces(m, ribs);
   impose_tol_angle(m, f, s, faces, options.tol_angle);

@@ -57,28 +57,28 @@ void refuse_folds(const SkeletonMesh& m, const Fracture& f, detail::SnapBackoff&
 }
 
 // One attempt at the fracture, snapping as `backoff` allows.
-void insert_once(SkeletonMesh& m, Fracture& f, const InsertionOptions& options, detail::SnapBackoff& backoff) {
+void insert_once(SkeletonMesh& m, Fracture& f, const InsertionOptions& options, detail::SnapBackoff& backoff,
+                 detail::WorkspaceState& ws) {
   const Index first_face = Index(m.face_count()), first_polyhedron = Index(m.polyhedron_count());
   using namespace detail;
-  // Thesis 3.2.2-3.2.4 and 3.4: the side of every node, the ribs cut (after splitting the
+  // Thesis 3.2.2-3.2.4 and 3.4: the side of the nodes, the ribs cut (after splitting the
   // quadrilaterals whose corners alternate sides), the polyhedra the surface goes through.
-  Scratch s;
-  s.backoff = &backoff;
+  Scratch& s = ws.scratch;
+  s.begin(m, ws.index, &backoff);
   std::vector<Index> in_bounds;
   classify_and_find_cut_ribs(m, f, s, in_bounds);
   // A fracture that crosses no rib (thesis chapter 5): the polyhedra it lies in, whole.
-  auto edge_crosses_face = [&](const Face& fc) { return polygon_edge_crosses_face(m, f.polygon, fc); };
-  const std::vector<Index> cut = in_bounds.empty() ? small_fracture_polyhedra(m, f, s.rib_state, edge_crosses_face)
-                                                   : select_intersected_polyhedra(m, f, s, in_bounds);
+  const std::vector<Index> cut =
+      in_bounds.empty() ? small_fracture_polyhedra(m, f, s) : select_intersected_polyhedra(m, f, s, in_bounds);
   if (cut.empty() && f.no_rib_crossing) return;  // left out, with a warning
   f.cut_polyhedra = cut.size();
   // Thesis 3.2.5-3.3.3: intersection points, refined faces, sub-polygons, the polyhedra
   // split; those whose cut fails are broken down to tetrahedra and meshed again (3.3.2).
   Retry retry;
-  mesh_cut(m, f, s, cut, options, {}, options.min_dihedral >= 0 ? &retry : nullptr);
+  mesh_cut(m, f, s, cut, options, nullptr, options.min_dihedral >= 0 ? &retry : nullptr);
   // A refused attempt is rolled back: the retry would be wasted.
   if (backoff.failed()) return;
-  if (!retry.polyhedra.empty()) retry_in_tetrahedra(m, f, retry, options);
+  if (!retry.polyhedra.empty()) retry_in_tetrahedra(m, f, retry, options, ws);
   // Limits, second part (thesis 3.4).
   if (f.limit == FractureLimit::Recovered) recover_boundaries(m, f, s, options);
   // A face incorporated from both of its sides is listed twice (the surface faces are all
@@ -103,7 +103,20 @@ constexpr int kMaxAttempts = 12;
 
 }  // namespace
 
+InsertionWorkspace::InsertionWorkspace(const SkeletonMesh& mesh)
+    : state_(std::make_unique<detail::WorkspaceState>(mesh)) {}
+InsertionWorkspace::~InsertionWorkspace() = default;
+InsertionWorkspace::InsertionWorkspace(InsertionWorkspace&&) noexcept = default;
+InsertionWorkspace& InsertionWorkspace::operator=(InsertionWorkspace&&) noexcept = default;
+
 void insert_fracture(SkeletonMesh& m, Fracture& f, const InsertionOptions& options) {
+  InsertionWorkspace workspace(m);
+  insert_fracture(m, f, options, workspace);
+}
+
+void insert_fracture(SkeletonMesh& m, Fracture& f, const InsertionOptions& options, InsertionWorkspace& workspace) {
+  detail::WorkspaceState& ws = workspace.state();
+  if (ws.mesh != &m) throw kernel::InputError("insert_fracture: the workspace was built over another mesh");
   detail::SnapBackoff backoff;
   InsertionOptions exact = options;
   exact.tol_dist = 0;
@@ -114,21 +127,24 @@ void insert_fracture(SkeletonMesh& m, Fracture& f, const InsertionOptions& optio
   for (int attempt = 1;; ++attempt) {
     const InsertionOptions& o = backoff.exact() ? exact : options;
     if (backoff.final()) {
-      insert_once(m, f, o, backoff);
+      insert_once(m, f, o, backoff, ws);
       break;
     }
     m.begin_transaction();
+    ws.index.begin_transaction();
     try {
-      insert_once(m, f, o, backoff);
+      insert_once(m, f, o, backoff, ws);
     } catch (const detail::AttemptRefused&) {
     } catch (const kernel::Error&) {
       backoff.blame({});  // e.g. two faces overlapping around a rib: snapping is suspect
     }
     if (!backoff.failed()) {
       m.commit();
+      ws.index.commit();
       break;
     }
     m.rollback();
+    ws.index.rollback(m);
     f = start;
     f.snap_attempts = std::size_t(attempt);
     backoff.next_attempt(attempt >= kMaxAttempts);

@@ -13,8 +13,7 @@ namespace {
 
 // The cut faces of polyhedron p's shell (before refinement), and the ribs to split or snap,
 // listed once in `ribs`.
-std::vector<CutFace> shell_cut_faces(const SkeletonMesh& m, Scratch& s, Index p, std::vector<Index>& ribs,
-                                     std::vector<std::uint8_t>& rib_listed) {
+std::vector<CutFace> shell_cut_faces(const SkeletonMesh& m, Scratch& s, Index p, std::vector<Index>& ribs) {
   std::vector<CutFace> out;
   std::vector<OrientedFace> shell;
   m.youngest_shell(p, shell);
@@ -25,17 +24,17 @@ std::vector<CutFace> shell_cut_faces(const SkeletonMesh& m, Scratch& s, Index p,
     int k2 = 0;
     for (int k = 0; k < fc.corner_count(); ++k) {
       const Index r = fc.ribs[k];
-      if (s.rib_state[r] == 0) continue;
+      if (s.rib_state(r) == 0) continue;
       if (k2 < 2) pair[k2] = r;
       ++k2;
-      if (!rib_listed[r]) {
-        rib_listed[r] = 1;
+      if (!s.rib_listed[r]) {
+        s.rib_listed.set(r, 1);
         ribs.push_back(r);
       }
     }
     DFN_ASSERT(k2 == 0 || k2 == 2, "a convex face has no or two straddling ribs");
     if (k2 == 2) {
-      s.face_in_cut_shell[g] = 1;
+      s.face_in_cut_shell.set(g, 1);
       out.push_back({g, pair[0], pair[1]});
     }
   }
@@ -45,11 +44,12 @@ std::vector<CutFace> shell_cut_faces(const SkeletonMesh& m, Scratch& s, Index p,
 // The cut faces of every polyhedron of `cut`, and the ribs to split or snap, sorted.
 std::vector<Index> collect_cut_faces(const SkeletonMesh& m, Scratch& s, const std::vector<Index>& cut,
                                      std::vector<std::vector<CutFace>>& cut_faces) {
-  s.face_in_cut_shell.assign(m.face_count(), 0);
+  s.face_in_cut_shell.clear();
   cut_faces.resize(cut.size());
   std::vector<Index> ribs;
-  std::vector<std::uint8_t> rib_listed(m.rib_count(), 0);
-  for (std::size_t i = 0; i < cut.size(); ++i) cut_faces[i] = shell_cut_faces(m, s, cut[i], ribs, rib_listed);
+  s.rib_listed.clear();
+  for (std::size_t i = 0; i < cut.size(); ++i) cut_faces[i] = shell_cut_faces(m, s, cut[i], ribs);
+  s.rib_listed.clear();
   std::sort(ribs.begin(), ribs.end());
   return ribs;
 }
@@ -192,10 +192,10 @@ void leave_out(Fracture& f, Index coarse, const PolyhedronCut& cut) {
 // a polyhedron whose cut fails the checks is left to the caller to break down; without it,
 // such a cut is meshed anyway when it can be, else left out with a warning.
 void mesh_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>& cut, const InsertionOptions& options,
-              const std::vector<std::uint8_t>& on_surface, Retry* retry) {
+              const NodeFlags* on_surface, Retry* retry) {
   std::vector<std::vector<CutFace>> cut_faces;
   const std::vector<Index> ribs = collect_cut_faces(m, s, cut, cut_faces);
-  const Index first_new_node = conform_to_cut(m, f, s, f.polygon.plane(), ribs, options, &on_surface);
+  const Index first_new_node = conform_to_cut(m, f, s, f.polygon.plane(), ribs, options, on_surface);
   // Algorithm 3.3.1, MeshFractureSurface: one sub-polygon per intersected polyhedron.
   for (std::size_t i = 0; i < cut.size(); ++i) {
     const Index P = cut[i];

@@ -20,16 +20,21 @@
 #include <string>
 #include <vector>
 
+#include "dfnkit/kernel/check.h"
 #include "dfnkit/kernel/plane_classifier.h"
 #include "dfnkit/kernel/point.h"
 #include "dfnkit/kernel/sign.h"
 #include "dfnkit/mesher/fracture_insertion.h"
 #include "dfnkit/mesher/skeleton_mesh.h"
+#include "skeleton_index.h"
+#include "sparse_array.h"
 
 namespace dfn::mesher::detail {
 
 using kernel::Point3;
 using kernel::Side;
+
+struct WorkspaceState;
 
 /// Triangles of a sub-polygon or a shell, as node triples.
 using Triangles = std::vector<std::array<Index, 3>>;
@@ -83,19 +88,62 @@ class SnapBackoff {
   bool failed_ = false, blame_all_ = false, exact_ = false, final_ = false;
 };
 
-/// Per-insertion scratch, sized to the mesh once per fracture.
+/// The exact sides of the nodes against one plane, computed when first asked (thesis 3.2.2
+/// classifies every node; only those a fracture reaches are asked). Nodes made after
+/// `reset` are not classified.
+class NodeSides {
+ public:
+  void reset(const kernel::PlaneClassifier& plane, const SkeletonMesh& m) {
+    cache_.clear();
+    plane_ = &plane;
+    mesh_ = &m;
+    limit_ = Index(m.node_count());
+  }
+  bool classified(Index n) const { return n < limit_; }
+  Side operator[](Index n) const {
+    DFN_ASSERT(classified(n), "a node made after the classification has no side");
+    const std::int8_t c = cache_[n];
+    if (c != kUnknown) return Side(c);
+    const Side sd = plane_->classify(mesh_->node(n));
+    cache_.set(n, std::int8_t(sd));
+    return sd;
+  }
+  /// Overrides a node's side (the retry counts the fracture's nodes as on it).
+  void set(Index n, Side sd) { cache_.set(n, std::int8_t(sd)); }
+
+ private:
+  static constexpr std::int8_t kUnknown = 2;
+  mutable SparseArray<std::int8_t> cache_{kUnknown};
+  const kernel::PlaneClassifier* plane_ = nullptr;
+  const SkeletonMesh* mesh_ = nullptr;
+  Index limit_ = 0;
+};
+
+/// Per-insertion scratch, kept from one fracture to the next (InsertionWorkspace) and
+/// cleared in proportion to what the last attempt touched.
 struct Scratch {
   SnapBackoff* backoff = nullptr;       // null in the retry, which does not snap
-  std::vector<Side> side;               // exact side of every node
+  SkeletonIndex* index = nullptr;       // the workspace's index over the skeleton
+  const SkeletonMesh* mesh = nullptr;
+  NodeSides side;                       // exact side of the nodes, on demand
   // The binary view (thesis 3.2.2) counts On as below, unless that leaves the fracture
   // with no rib to cut while counting it as above does (a plane on the mesh's upper side).
   bool on_counts_above = false;
-  std::vector<std::uint8_t> rib_state;  // 0: not straddling, 1: straddling, 2: crosses the polygon
-  std::vector<Index> rib_point;         // intersection node of a rib to split or snap, else kNone
-  std::vector<std::uint8_t> rib_new;    // 1 when rib_point is a new node (the rib is split)
-  std::vector<std::uint8_t> rib_snapped;  // 1 when rib_point is an end it snapped to (TolDist or TolAngle)
-  std::vector<std::uint8_t> polyhedron_mark;
-  std::vector<std::uint8_t> face_in_cut_shell;
+  // Rib states: 0 not straddling, 1 straddling, 2 crosses the polygon (or is to be cut).
+  // Lazy (the fracture's plane): a rib not set is 1 when youngest, in a rolodex and with its
+  // ends on both binary sides, else 0 (find_cut_ribs sets every rib that crosses the
+  // polygon, all of which meet its box). Explicit (the retry): a rib not set is 0.
+  std::uint8_t rib_state(Index r) const;
+  void set_rib_state(Index r, std::uint8_t v) { rib_states_.set(r, v); }
+  /// Lazy states over the mesh as it is now (asserted unchanged when a state is computed).
+  void lazy_rib_states(const SkeletonMesh& m);
+  void explicit_rib_states();
+  SparseArray<Index> rib_point{kNone};  // intersection node of a rib to split or snap, else kNone
+  SparseArray<std::uint8_t> rib_new;    // 1 when rib_point is a new node (the rib is split)
+  SparseArray<std::uint8_t> rib_snapped;  // 1 when rib_point is an end it snapped to (TolDist or TolAngle)
+  SparseArray<std::uint8_t> polyhedron_mark;
+  SparseArray<std::uint8_t> face_in_cut_shell;
+  SparseArray<std::uint8_t> rib_listed, node_mark;  // for one step's lists, cleared after it
   // Intersection points not snapped yet: rib_point holds `candidate_base + k` for candidate
   // k until create_intersection_nodes makes them nodes.
   Index candidate_base = 0;
@@ -105,7 +153,19 @@ struct Scratch {
   // Snap targets of the cuts where a sub-polygon collapsed (snapped to fewer than 3 nodes):
   // blamed when the fracture would end with no surface at all.
   std::vector<Point3> collapse_targets;
+
+  /// Ready for an attempt on mesh m: every array back to its default.
+  void begin(const SkeletonMesh& m, SkeletonIndex& idx, SnapBackoff* b);
+
+ private:
+  SparseArray<std::uint8_t> rib_states_{kUnset};
+  static constexpr std::uint8_t kUnset = 255;
+  bool lazy_ = false;
+  std::size_t ribs_at_view_ = 0, faces_at_view_ = 0;
 };
+
+/// Flags of nodes (the fracture's nodes on a retried shell), set by the caller.
+using NodeFlags = SparseArray<std::uint8_t>;
 
 /// Coordinates of a node, or (with a scratch) of a candidate intersection point.
 struct PointAt {
@@ -135,10 +195,20 @@ void classify_and_find_cut_ribs(SkeletonMesh& m, Fracture& f, Scratch& s, std::v
 /// Step 1: the youngest ribs with ends on both sides (rib_state 1), and those of them that
 /// cross the polygon (rib_state 2, appended to `in_bounds`).
 void find_cut_ribs(const SkeletonMesh& m, Fracture& f, Scratch& s, std::vector<Index>& in_bounds);
-/// The ribs r with rib_state[r] != 0 (straddling), in increasing order.
-std::vector<Index> straddling_ribs(const std::vector<std::uint8_t>& rib_state);
-/// The faces around `ribs` (every card of their rolodexes), once each, in the order met.
+/// Has youngest face fc a straddling rib (Scratch::rib_state != 0)?
+bool has_straddling_rib(const Scratch& s, const Face& fc);
+/// The faces around `ribs` (every card of their rolodexes), once each, sorted.
 std::vector<Index> faces_around(const SkeletonMesh& m, const std::vector<Index>& ribs);
+/// The fracture's reach: a box that holds the polygon (its corners and their lifts onto the
+/// canonical plane, exactly enclosed). Every rib that crosses the polygon and every face a
+/// polygon edge meets has a bounding box that meets it.
+Box polygon_reach(const kernel::FracturePolygon& polygon);
+/// The youngest and older faces the polygon's edges can meet, from the index (a superset of
+/// those with a straddling rib that an edge meets), sorted.
+void reach_faces(const SkeletonMesh& m, const Fracture& f, Scratch& s, std::vector<Index>& faces);
+/// Thesis chapter 5's small fractures (small_fracture.h): the polyhedra the surface goes
+/// through when no straddling rib crosses the polygon; their straddling ribs set to 2.
+std::vector<Index> small_fracture_polyhedra(const SkeletonMesh& m, Fracture& f, Scratch& s);
 /// Does a polygon edge meet face fc (exactly; a quadrilateral as triangles 012 and 023)?
 bool polygon_edge_crosses_face(const SkeletonMesh& m, const kernel::FracturePolygon& poly, const Face& fc);
 /// The polyhedra the surface goes through under the fracture's limit, sorted.
@@ -149,7 +219,10 @@ std::vector<Index> select_intersected_polyhedra(const SkeletonMesh& m, const Fra
 
 /// Youngest quadrilaterals whose corners alternate sides (`is_above`) are split first into
 /// two triangles along the smallest-id diagonal: no cut pattern covers four straddling ribs.
-void split_alternating_quads(SkeletonMesh& m, const std::function<bool(Index)>& is_above);
+/// Only the quadrilaterals that may alternate (quad_may_alternate) near `plane` are looked
+/// at (the index's plane query); `is_above` is a binary side against that plane.
+void split_alternating_quads(SkeletonMesh& m, SkeletonIndex& index, const kernel::PlaneClassifier& plane,
+                             const std::function<bool(Index)>& is_above);
 /// split_face with coordinates from `at` (candidate points included).
 std::vector<FaceChild> split_face_with(const PointAt& at, const std::vector<Index>& loop,
                                        const std::vector<std::uint8_t>& on_edge, int chord_a, int chord_b);
@@ -165,7 +238,7 @@ void refine_intersected_faces(SkeletonMesh& m, Fracture& f, Scratch& s, const st
 /// faces refined. Returns the node count before the new nodes (the first new node).
 Index conform_to_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const kernel::PlaneClassifier& plane,
                      const std::vector<Index>& ribs, const InsertionOptions& options,
-                     const std::vector<std::uint8_t>* on_surface);
+                     const NodeFlags* on_surface);
 /// The youngest rib joining u and v among the descendants of face g (g included), or kNone.
 Index rib_in_face(const SkeletonMesh& m, Index g, Index u, Index v);
 
@@ -175,7 +248,7 @@ Index rib_in_face(const SkeletonMesh& m, Index g, Index u, Index v);
 /// A rib with an end flagged in `on_surface` is cut at that end.
 void decide_intersection_points(SkeletonMesh& m, const kernel::PlaneClassifier& plane, Scratch& s,
                                 const std::vector<Index>& ribs, double tol,
-                                const std::vector<std::uint8_t>* on_surface = nullptr);
+                                const NodeFlags* on_surface = nullptr);
 /// TolAngle: candidates that would make a small angle in a child of `faces` snap to an end.
 void impose_tol_angle(const SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>& faces,
                       double tol_angle);
@@ -257,14 +330,15 @@ struct Retry {
 bool plan_retry(const SkeletonMesh& m, const Fracture& f, const Scratch& s, Index P, const std::vector<CutFace>& cfs,
                 bool for_angle, const InsertionOptions& options, Retry& retry);
 /// Breaks the planned polyhedra down to tetrahedra and meshes the cut again inside them.
-void retry_in_tetrahedra(SkeletonMesh& m, Fracture& f, const Retry& retry, const InsertionOptions& options);
+void retry_in_tetrahedra(SkeletonMesh& m, Fracture& f, const Retry& retry, const InsertionOptions& options,
+                         WorkspaceState& ws);
 
 // --- fracture_surface.cpp: Algorithm 3.3.1 (with 3.2.3-3.2.6 before it).
 
 /// Meshes the fracture's cut through the polyhedra `cut` (their straddling shell ribs marked
 /// in s.rib_state). See fracture_surface.cpp.
 void mesh_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>& cut, const InsertionOptions& options,
-              const std::vector<std::uint8_t>& on_surface, Retry* retry);
+              const NodeFlags* on_surface, Retry* retry);
 
 // --- boundary_recovery.cpp: thesis 3.4.
 
@@ -272,6 +346,15 @@ void mesh_cut(SkeletonMesh& m, Fracture& f, Scratch& s, const std::vector<Index>
 void recover_boundaries(SkeletonMesh& m, Fracture& f, Scratch& s, const InsertionOptions& options);
 
 // --- overlap_checks.cpp: what no single cut's check sees.
+
+/// What InsertionWorkspace keeps from one fracture to the next.
+struct WorkspaceState {
+  explicit WorkspaceState(const SkeletonMesh& m) : mesh(&m), index(m) {}
+  const SkeletonMesh* mesh;
+  SkeletonIndex index;
+  Scratch scratch, retry;  // the attempt's, and the retry in tetrahedra's inside it
+  NodeFlags on_surface;    // the retry's nodes on the fracture
+};
 
 /// Refuses the attempt (AttemptRefused, with the snaps to the nodes there blamed) when the
 /// faces it made from `first_face` on, or the shells of the polyhedra it made from

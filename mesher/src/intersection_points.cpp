@@ -57,9 +57,9 @@ bool snap_candidate(const SkeletonMesh& m, Fracture& f, Scratch& s, const PointA
   const double length = kernel::distance_inexact(m.node(m.rib(r).nodes[0]), m.node(m.rib(r).nodes[1]));
   if (moved > std::tan(tol_angle) * length) return false;
   if (s.backoff && !s.backoff->allows(m.node(near_end))) return false;
-  s.rib_point[r] = near_end;
-  s.rib_new[r] = 0;
-  s.rib_snapped[r] = 1;
+  s.rib_point.set(r, near_end);
+  s.rib_new.set(r, 0);
+  s.rib_snapped.set(r, 1);
   ++f.angle_snaps;
   return true;
 }
@@ -100,8 +100,8 @@ void merge_coincident_candidates(const SkeletonMesh& m, Scratch& s) {
     if (j - i > 1)
       for (std::size_t k = i; k < j; ++k) {
         const Index r = s.candidate_rib[order[k]];
-        s.rib_point[r] = m.rib(r).nodes[s.candidate_near_source[order[k]] ? 0 : 1];
-        s.rib_new[r] = 0;
+        s.rib_point.set(r, m.rib(r).nodes[s.candidate_near_source[order[k]] ? 0 : 1]);
+        s.rib_new.set(r, 0);
       }
     i = j;
   }
@@ -114,10 +114,10 @@ void merge_coincident_candidates(const SkeletonMesh& m, Scratch& s) {
 // point, which TolAngle may still snap before it becomes a node.
 void decide_intersection_points(SkeletonMesh& m, const kernel::PlaneClassifier& plane, Scratch& s,
                                 const std::vector<Index>& ribs, double tol,
-                                const std::vector<std::uint8_t>* on_surface) {
-  s.rib_point.assign(m.rib_count(), kNone);
-  s.rib_new.assign(m.rib_count(), 0);
-  s.rib_snapped.assign(m.rib_count(), 0);
+                                const NodeFlags* on_surface) {
+  s.rib_point.clear();
+  s.rib_new.clear();
+  s.rib_snapped.clear();
   s.candidate_base = Index(m.node_count());
   s.candidate_point.clear();
   s.candidate_rib.clear();
@@ -125,8 +125,8 @@ void decide_intersection_points(SkeletonMesh& m, const kernel::PlaneClassifier& 
   for (Index r : ribs) {
     const Index a = m.rib(r).nodes[0], b = m.rib(r).nodes[1];
     // An end already on the fracture is the intersection point.
-    if (on_surface && !on_surface->empty() && ((*on_surface)[a] || (*on_surface)[b])) {
-      s.rib_point[r] = (*on_surface)[a] ? a : b;
+    if (on_surface && ((*on_surface)[a] || (*on_surface)[b])) {
+      s.rib_point.set(r, (*on_surface)[a] ? a : b);
       continue;
     }
     const Point3 A = m.node(a), B = m.node(b);
@@ -154,7 +154,7 @@ void decide_intersection_points(SkeletonMesh& m, const kernel::PlaneClassifier& 
     if (a_close && (q.nearer != kernel::NearerEnd::Target || !b_close)) node = a;
     else if (b_close) node = b;
     if (node != kNone) {
-      s.rib_snapped[r] = !(node == a ? a_forced : b_forced);
+      s.rib_snapped.set(r, !(node == a ? a_forced : b_forced));
     } else {
       const Point3 x = snap.has_point ? snap.point : kernel::construct_rib_plane_intersection(plane, A, B);
       if (x == A) node = a;
@@ -164,10 +164,10 @@ void decide_intersection_points(SkeletonMesh& m, const kernel::PlaneClassifier& 
         s.candidate_point.push_back(x);
         s.candidate_rib.push_back(r);
         s.candidate_near_source.push_back(q.nearer != kernel::NearerEnd::Target);
-        s.rib_new[r] = 1;
+        s.rib_new.set(r, 1);
       }
     }
-    s.rib_point[r] = node;
+    s.rib_point.set(r, node);
   }
   merge_coincident_candidates(m, s);
 }
@@ -207,7 +207,7 @@ void create_intersection_nodes(SkeletonMesh& m, Fracture& f, Scratch& s, const s
     const std::size_t k = std::size_t(s.rib_point[r] - s.candidate_base);
     const Index node = m.add_node(s.candidate_point[k]);
     m.split_rib(r, node);
-    s.rib_point[r] = node;
+    s.rib_point.set(r, node);
     ++f.split_ribs;
   }
   s.candidate_base = Index(m.node_count());

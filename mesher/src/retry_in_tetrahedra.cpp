@@ -27,14 +27,15 @@ std::vector<Index> vertices_of(const Triangles& tris) {
 // a spoke within TolDist of an end that is not on it (those points get new nodes without
 // snapping, see retry_in_tetrahedra); a vertex on the fracture is not used (its cones would
 // cut the shell's faces out whole). The best smallest gamma wins.
-Apex tetrahedra_apex(const SkeletonMesh& m, const Triangles& tris, const std::vector<std::uint8_t>& on_surface,
+Apex tetrahedra_apex(const SkeletonMesh& m, const Triangles& tris, const std::vector<Index>& surface_nodes,
                      const Scratch& s, const kernel::PlaneClassifier& plane, double tol_dist,
                      double min_apex_gamma) {
   const std::vector<Index> vertices = vertices_of(tris);
+  auto on_surface = [&](Index n) { return std::binary_search(surface_nodes.begin(), surface_nodes.end(), n); };
   Apex best;
   if (vertices.size() <= 4) return best;  // a tetrahedron already
   for (Index w : vertices)
-    if (!on_surface[w] && std::size_t(w) >= s.side.size()) return best;  // not classified (not expected)
+    if (!on_surface(w) && !s.side.classified(w)) return best;  // not classified (not expected)
   double best_quality = min_apex_gamma;
   // The quality of the cones from d (shell vertex v, or kNone), or -1 when they do not do.
   auto quality = [&](const Point3& d, Index v, Side side) {
@@ -48,7 +49,7 @@ Apex tetrahedra_apex(const SkeletonMesh& m, const Triangles& tris, const std::ve
     if (worst < best_quality) return -1.0;
     const bool d_above = above(s, side);
     for (Index w : vertices) {
-      if (w == v || on_surface[w] || above(s, w) == d_above) continue;
+      if (w == v || on_surface(w) || above(s, w) == d_above) continue;
       const auto q = kernel::query_rib_snap(plane, d, m.node(w), tol_dist);
       if (q.source_distance_vs_tol != kernel::Comparison::Larger ||
           q.target_distance_vs_tol != kernel::Comparison::Larger)
@@ -64,13 +65,13 @@ Apex tetrahedra_apex(const SkeletonMesh& m, const Triangles& tris, const std::ve
     }
   };
   for (Index v : vertices)
-    if (!on_surface[v]) consider(m.node(v), v, s.side[v]);
+    if (!on_surface(v)) consider(m.node(v), v, s.side[v]);
   // Centroids: of all vertices, of those above, of those below (in the binary view).
   for (int which = 0; which < 3; ++which) {
     double x = 0, y = 0, z = 0;
     int n = 0;
     for (Index w : vertices) {
-      const bool w_above = !on_surface[w] && above(s, w);
+      const bool w_above = !on_surface(w) && above(s, w);
       if ((which == 1 && !w_above) || (which == 2 && w_above)) continue;
       x += m.node(w).x, y += m.node(w).y, z += m.node(w).z;
       ++n;
@@ -178,7 +179,7 @@ std::vector<Index> break_into_tetrahedra(SkeletonMesh& m, Index p, const Apex& w
 
 // The ribs of the tetrahedra's shells with ends on both sides are all to cut (rib_state 2).
 void mark_cut_ribs(const SkeletonMesh& m, const std::vector<Index>& tets, Scratch& s) {
-  s.rib_state.assign(m.rib_count(), 0);
+  s.explicit_rib_states();
   std::vector<OrientedFace> shell;
   for (Index t : tets) {
     shell.clear();
@@ -187,7 +188,7 @@ void mark_cut_ribs(const SkeletonMesh& m, const std::vector<Index>& tets, Scratc
       const Face& fc = m.face(face_of(o));
       for (int k = 0; k < fc.corner_count(); ++k) {
         const Rib& rb = m.rib(fc.ribs[k]);
-        if (above(s, rb.nodes[0]) != above(s, rb.nodes[1])) s.rib_state[fc.ribs[k]] = 2;
+        if (above(s, rb.nodes[0]) != above(s, rb.nodes[1])) s.set_rib_state(fc.ribs[k], 2);
       }
     }
   }
@@ -200,16 +201,19 @@ bool plan_retry(const SkeletonMesh& m, const Fracture& f, const Scratch& s, Inde
   std::vector<OrientedFace> shell;
   Triangles shell_tris;
   outward_shell_triangles(m, P, shell, shell_tris);
-  std::vector<std::uint8_t> on_surface(m.node_count(), 0);
+  std::vector<Index> surface_nodes;
   for (const CutFace& cf : cfs)
-    for (Index r : {cf.rib_in, cf.rib_out}) on_surface[s.rib_point[r]] = 1;
+    for (Index r : {cf.rib_in, cf.rib_out}) surface_nodes.push_back(s.rib_point[r]);
+  std::sort(surface_nodes.begin(), surface_nodes.end());
+  surface_nodes.erase(std::unique(surface_nodes.begin(), surface_nodes.end()), surface_nodes.end());
+  auto on_surface = [&](Index n) { return std::binary_search(surface_nodes.begin(), surface_nodes.end(), n); };
   // Only when no shell face has all its corners on the fracture: such a face would be cut
   // out of a tetrahedron whole, as surface that the neighbour behind it, meshed without
   // breaking down, does not have (a fold).
   for (const auto& t : shell_tris)
-    if (on_surface[t[0]] && on_surface[t[1]] && on_surface[t[2]]) return false;
+    if (on_surface(t[0]) && on_surface(t[1]) && on_surface(t[2])) return false;
   const Apex apex =
-      tetrahedra_apex(m, shell_tris, on_surface, s, f.polygon.plane(), options.tol_dist, options.min_apex_gamma);
+      tetrahedra_apex(m, shell_tris, surface_nodes, s, f.polygon.plane(), options.tol_dist, options.min_apex_gamma);
   if (!apex.found) return false;
   retry.polyhedra.push_back(P);
   retry.apex.push_back(apex);
@@ -223,7 +227,8 @@ bool plan_retry(const SkeletonMesh& m, const Fracture& f, const Scratch& s, Inde
 // Thesis 3.3.2, the retry: each polyhedron is broken down to tetrahedra and the fracture's
 // cut is meshed again inside them, once (a cut that still fails is meshed as well as it can
 // be, or left out with a warning).
-void retry_in_tetrahedra(SkeletonMesh& m, Fracture& f, const Retry& retry, const InsertionOptions& options) {
+void retry_in_tetrahedra(SkeletonMesh& m, Fracture& f, const Retry& retry, const InsertionOptions& options,
+                         WorkspaceState& ws) {
   std::vector<Index> tets;
   for (std::size_t i = 0; i < retry.polyhedra.size(); ++i) {
     const auto t = break_into_tetrahedra(m, retry.polyhedra[i], retry.apex[i], f.index);
@@ -231,15 +236,16 @@ void retry_in_tetrahedra(SkeletonMesh& m, Fracture& f, const Retry& retry, const
     ++f.retried_polyhedra;
     f.retried_for_angle += retry.retried_for_angle[i];
   }
-  Scratch s;
+  Scratch& s = ws.retry;
+  s.begin(m, ws.index, nullptr);
   classify_nodes(m, f, s);
   s.on_counts_above = retry.on_counts_above;
-  std::vector<std::uint8_t> on_surface(m.node_count(), 0);
-  for (Index n : retry.surface_nodes) on_surface[n] = 1;
+  NodeFlags& on_surface = ws.on_surface;
+  on_surface.clear();
+  for (Index n : retry.surface_nodes) on_surface.set(n, 1);
   // The nodes already on the fracture count as on it (binary: below), whatever rounding
   // did to them, so that the shells' ribs already cut are not cut again.
-  for (std::size_t n = 0; n < on_surface.size(); ++n)
-    if (on_surface[n]) s.side[n] = Side::On;
+  for (Index n : retry.surface_nodes) s.side.set(n, Side::On);
   mark_cut_ribs(m, tets, s);
   // No snapping here: every end of a new rib is a node of the polyhedron's shell, and a
   // point snapped to one that is not on the fracture yet would take the surface through
@@ -248,7 +254,7 @@ void retry_in_tetrahedra(SkeletonMesh& m, Fracture& f, const Retry& retry, const
   // TolDist snaps nothing; TolAngle would snap along thin tetrahedra's faces, and is off.
   InsertionOptions inner = options;
   inner.tol_angle = 0;
-  mesh_cut(m, f, s, tets, inner, on_surface, nullptr);
+  mesh_cut(m, f, s, tets, inner, &on_surface, nullptr);
 }
 
 }  // namespace dfn::mesher::detail

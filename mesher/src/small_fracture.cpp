@@ -143,8 +143,15 @@ std::vector<Index> polyhedra_containing(const SkeletonMesh& m, std::span<const I
   return out;
 }
 
-std::vector<Index> small_fracture_polyhedra(const SkeletonMesh& m, Fracture& f, std::vector<std::uint8_t>& rib_state,
-                                            const std::function<bool(const Face&)>& edge_crosses_face) {
+namespace detail {
+
+// The index replaces passes over every straddling rib (docs/mesher.md, "The spatial index"):
+// - a face a polygon edge meets has a box that meets the polygon's reach, so the faces
+//   around straddling ribs that can be met are the reach's youngest faces with one;
+// - the polyhedra around straddling ribs are located only where their shell's box contains
+//   the point (polyhedra_containing's own filter), and the index lists every polyhedron
+//   whose registered box, which holds its youngest shell, contains it.
+std::vector<Index> small_fracture_polyhedra(const SkeletonMesh& m, Fracture& f, Scratch& s) {
   f.no_rib_crossing = true;
   const std::string name = "fracture " + std::to_string(f.index);
   if (f.limit == FractureLimit::Truncated) {
@@ -155,29 +162,43 @@ std::vector<Index> small_fracture_polyhedra(const SkeletonMesh& m, Fracture& f, 
                          "left out (use limit recovered or extended to mesh it)");
     return {};
   }
-  std::vector<std::uint8_t> polyhedron_seen(m.polyhedron_count(), 0);
-  std::vector<Index> touched, around;
-  // Polyhedra on both sides of the faces the polygon's edges meet; and, for point location,
-  // every polyhedron around a straddling rib.
-  for (Index g : detail::faces_around(m, detail::straddling_ribs(rib_state))) {
+  std::vector<Index> touched, faces;
+  // Polyhedra on both sides of the faces the polygon's edges meet.
+  reach_faces(m, f, s, faces);
+  for (Index g : faces) {
     const Face& fc = m.face(g);
-    for (Index p : fc.polyhedra)
-      if (p >= 0 && !polyhedron_seen[p]) {
-        polyhedron_seen[p] = 1;
-        around.push_back(p);
-      }
-    if (edge_crosses_face(fc))
+    if (!fc.is_youngest() || !has_straddling_rib(s, fc)) continue;
+    if (polygon_edge_crosses_face(m, f.polygon, fc))
       for (Index p : fc.polyhedra)
         if (p >= 0) touched.push_back(p);
   }
-  if (touched.empty() && !around.empty()) {
-    // No face met: the polygon lies inside one polyhedron's closure, or outside the mesh.
+  // No face met: the polygon lies inside one polyhedron's closure, or outside the mesh. The
+  // candidates are the alive polyhedra around a straddling rib (one of their youngest shell
+  // faces has one) whose box may contain the point.
+  std::vector<Index> around;
+  auto candidates_at = [&](const Point3& q) {
+    around.clear();
+    std::vector<Index> at;
+    s.index->polyhedra_at(q, at);
+    std::vector<OrientedFace> shell;
+    for (Index p : at) {
+      if (!m.polyhedron(p).alive) continue;
+      shell.clear();
+      m.youngest_shell(p, shell);
+      for (OrientedFace o : shell)
+        if (has_straddling_rib(s, m.face(face_of(o)))) {
+          around.push_back(p);
+          break;
+        }
+    }
+    return polyhedra_containing(m, around, q);
+  };
+  if (touched.empty()) {
     Point3 centroid{0, 0, 0};
     const double n = double(f.polygon.size());
     for (const Point3& p : f.polygon.corners()) centroid = {centroid.x + p.x / n, centroid.y + p.y / n, centroid.z + p.z / n};
-    touched = polyhedra_containing(m, around, centroid);
-    for (std::size_t k = 0; k < f.polygon.size() && touched.empty(); ++k)
-      touched = polyhedra_containing(m, around, f.polygon.corner(k));
+    touched = candidates_at(centroid);
+    for (std::size_t k = 0; k < f.polygon.size() && touched.empty(); ++k) touched = candidates_at(f.polygon.corner(k));
   }
   std::sort(touched.begin(), touched.end());
   touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
@@ -197,8 +218,8 @@ std::vector<Index> small_fracture_polyhedra(const SkeletonMesh& m, Fracture& f, 
     for (OrientedFace o : shell) {
       const Face& fc = m.face(face_of(o));
       for (int k = 0; k < fc.corner_count(); ++k)
-        if (rib_state[fc.ribs[k]] != 0) {
-          rib_state[fc.ribs[k]] = 2;
+        if (s.rib_state(fc.ribs[k]) != 0) {
+          s.set_rib_state(fc.ribs[k], 2);
           any = true;
         }
     }
@@ -209,5 +230,7 @@ std::vector<Index> small_fracture_polyhedra(const SkeletonMesh& m, Fracture& f, 
                                 "(only nodes); it is left out");
   return kept;
 }
+
+}  // namespace detail
 
 }  // namespace dfn::mesher

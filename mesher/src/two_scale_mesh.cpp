@@ -83,6 +83,7 @@ SkeletonReport build_skeleton(const Mesh& coarse, TwoScaleState& state) {
 InsertionReport insert_fractures(const FractureList& list, TwoScaleState& state, const Parameters& parameters) {
   InsertionReport report;
   state.fractures.reserve(list.fractures.size());
+  InsertionWorkspace workspace(state.skeleton);  // the spatial index, kept across fractures
   for (const FractureSpec& spec : list.fractures) {
     const auto t0 = Clock::now();
     // The reader's polygon, validated with the user's planarity tolerance; never rebuilt.
@@ -90,7 +91,7 @@ InsertionReport insert_fractures(const FractureList& list, TwoScaleState& state,
     f.index = spec.index;
     f.material_id = spec.material_id;
     f.limit = spec.limit;
-    insert_fracture(state.skeleton, f, parameters);
+    insert_fracture(state.skeleton, f, parameters, workspace);
     state.warnings.insert(state.warnings.end(), f.warnings.begin(), f.warnings.end());
     report.fractures.push_back(fracture_stats(f));
     report.fractures.back().seconds = seconds_since(t0);

@@ -11,6 +11,7 @@
 /// a new node or coincides with the nearer end of its rib.
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,9 @@ using InsertionOptions = Parameters;
 /// What one fracture's insertion counted: the report of insert_fracture, which the stats
 /// embed as they are (FractureStats derives from it).
 struct InsertionCounts {
-  std::size_t straddling_ribs = 0;   ///< youngest ribs with ends on both sides of the plane
+  /// Youngest ribs with ends on both sides of the plane that the insertion tested: those near
+  /// the plane within the polygon's box (the spatial index's reach), not every one.
+  std::size_t straddling_ribs = 0;
   std::size_t in_bounds_ribs = 0;    ///< of those, ribs that cross the polygon itself
   /// No straddling rib crosses the polygon (thesis chapter 5's first limitation): the
   /// polyhedra it goes through were found by small_fracture_polyhedra (small_fracture.h).
@@ -71,6 +74,28 @@ struct Fracture : InsertionCounts {
   explicit Fracture(kernel::FracturePolygon p) : polygon(std::move(p)) {}
 };
 
+namespace detail {
+struct WorkspaceState;
+}
+
+/// What insert_fracture keeps from one fracture to the next on one mesh: a spatial index over
+/// the skeleton (a uniform grid of its ribs, faces and polyhedra, updated as insertion adds
+/// them) and scratch arrays that are cleared in proportion to what each insertion touched.
+/// With it, a fracture's insertion costs what the fracture reaches, not the skeleton's size
+/// (docs/mesher.md, "The spatial index"). Built over `mesh` as it is; use it only with that
+/// mesh and only through insert_fracture from then on.
+class InsertionWorkspace {
+ public:
+  explicit InsertionWorkspace(const SkeletonMesh& mesh);
+  ~InsertionWorkspace();
+  InsertionWorkspace(InsertionWorkspace&&) noexcept;
+  InsertionWorkspace& operator=(InsertionWorkspace&&) noexcept;
+  detail::WorkspaceState& state() { return *state_; }
+
+ private:
+  std::unique_ptr<detail::WorkspaceState> state_;
+};
+
 /// Inserts `fracture` into `mesh` (thesis Algorithm 3.7.1, the body of its loop) with its
 /// limit: truncated, extended, or recovered (extended, then cut back along planes through
 /// the polygon's edges orthogonal to it, thesis 3.4). A fracture that crosses no rib of the
@@ -82,7 +107,12 @@ struct Fracture : InsertionCounts {
 /// cut is sharper than options.min_dihedral, is broken down to tetrahedra and the fracture
 /// inserted again there (thesis 3.3.2); when it cannot be broken down, a failed cut is left
 /// out with a warning (a hole) and a sharp one is kept.
+/// This overload builds a workspace for the one insertion (a pass over the skeleton).
 void insert_fracture(SkeletonMesh& mesh, Fracture& fracture, const InsertionOptions& options);
+/// Inserts `fracture` with a workspace built over `mesh` (the same mesh, changed since only
+/// by insert_fracture with this workspace).
+void insert_fracture(SkeletonMesh& mesh, Fracture& fracture, const InsertionOptions& options,
+                     InsertionWorkspace& workspace);
 
 /// The children a face is refined into: the generic form of the split patterns of thesis
 /// Figure 3.2.7. `loop` lists the face's corners in its order with the new nodes of its

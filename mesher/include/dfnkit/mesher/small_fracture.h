@@ -24,7 +24,6 @@
 /// has no cross-section to mesh anyway.
 
 #include <cstdint>
-#include <functional>
 #include <span>
 #include <vector>
 
@@ -53,14 +52,7 @@ PointLocation locate_in_polyhedron(const SkeletonMesh& m, Index p, const kernel:
 std::vector<Index> polyhedra_containing(const SkeletonMesh& m, std::span<const Index> candidates,
                                         const kernel::Point3& q);
 
-/// For a fracture whose straddling ribs (`rib_state[r]` != 0, as the insertion's cut-rib step
-/// leaves it) all miss the polygon: the alive polyhedra its surface goes through, as the file
-/// comment says, sorted; their straddling ribs are set to 2 in `rib_state` (in bounds).
-/// `edge_crosses_face` tells whether a polygon edge meets a youngest face. Sets
-/// `f.no_rib_crossing`. Returns no polyhedron, with a warning in `f.warnings`, when the
-/// fracture is left out: limit truncated; polygon outside the mesh; or its polyhedra have no
-/// straddling rib (the plane touches them at nodes only).
-std::vector<Index> small_fracture_polyhedra(const SkeletonMesh& m, Fracture& f, std::vector<std::uint8_t>& rib_state,
-                                            const std::function<bool(const Face&)>& edge_crosses_face);
+// The selection itself, small_fracture_polyhedra, is private to the insertion
+// (mesher/src/insertion_steps.h): it reads the insertion's scratch and spatial index.
 
 }  // namespace dfn::mesher
