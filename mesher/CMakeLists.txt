@@ -8,6 +8,7 @@ find_package(TBB REQUIRED)
 
 set(_dfnkit_mesher_sources
   src/skeleton_mesh.cpp
+  src/skeleton_index.cpp
   src/fracture_insertion.cpp
   src/overlap_checks.cpp
   src/cut_ribs.cpp
