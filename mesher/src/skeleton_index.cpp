@@ -256,6 +256,28 @@ void SkeletonIndex::gather_plane(Kind kind, const kernel::PlaneClassifier& plane
   std::sort(out.begin(), out.end());
 }
 
+namespace {
+
+// The plane's rounded normal n (from its points a, b, c) and the axis w of n's largest
+// component, with the other two u, v: the plane as a height w over (u, v).
+struct HeightAxes {
+  Point3 a, n;
+  int w = 0, u = 1, v = 2;
+};
+HeightAxes height_axes(const kernel::PlaneClassifier& plane) {
+  HeightAxes h;
+  h.a = plane.a();
+  const Point3 &b = plane.b(), &c = plane.c(), &a = h.a;
+  const Point3 ab{b.x - a.x, b.y - a.y, b.z - a.z}, ac{c.x - a.x, c.y - a.y, c.z - a.z};
+  h.n = {ab.y * ac.z - ab.z * ac.y, ab.z * ac.x - ab.x * ac.z, ab.x * ac.y - ab.y * ac.x};
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(h.n[k]) > std::abs(h.n[h.w])) h.w = k;
+  h.u = (h.w + 1) % 3, h.v = (h.w + 2) % 3;
+  return h;
+}
+
+}  // namespace
+
 // For each column of cells along w, the axis of the largest component of the plane's
 // (rounded) normal, the plane's height w at the column's four corner lines is estimated and
 // then bracketed exactly: the plane's sides at w - e and w + e must be strictly opposite, so
@@ -268,13 +290,9 @@ void SkeletonIndex::gather_plane(Kind kind, const kernel::PlaneClassifier& plane
 void SkeletonIndex::cells_near_plane(const kernel::PlaneClassifier& plane, const CellRange& range, double thickness,
                                      std::vector<std::uint32_t>& cells) const {
   cells.clear();
-  const Point3 &a = plane.a(), &b = plane.b(), &c = plane.c();
-  const Point3 ab{b.x - a.x, b.y - a.y, b.z - a.z}, ac{c.x - a.x, c.y - a.y, c.z - a.z};
-  const Point3 n{ab.y * ac.z - ab.z * ac.y, ab.z * ac.x - ab.x * ac.z, ab.x * ac.y - ab.y * ac.x};
-  int w = 0;
-  for (int k = 1; k < 3; ++k)
-    if (std::abs(n[k]) > std::abs(n[w])) w = k;
-  const int u = (w + 1) % 3, v = (w + 2) % 3;
+  const HeightAxes h = height_axes(plane);
+  const Point3 &a = h.a, &n = h.n;
+  const int w = h.w, u = h.u, v = h.v;
   const int u0 = range[0][u], u1 = range[1][u], v0 = range[0][v], v1 = range[1][v];
   const int w0 = range[0][w], w1 = range[1][w];
   auto push_column = [&](int iu, int iv, int k0, int k1) {
@@ -284,9 +302,7 @@ void SkeletonIndex::cells_near_plane(const kernel::PlaneClassifier& plane, const
       cells.push_back(std::uint32_t(cell_index(idx[0], idx[1], idx[2])));
     }
   };
-  double scale = 0;
-  for (int k = 0; k < 3; ++k) scale = std::max({scale, std::abs(lo_[k]), std::abs(hi_[k])});
-  const double rounding = 1e-12 * scale;  // bounds cell_of's rounding at the column walls
+  const double rounding = 1e-12 * coordinate_magnitude();  // bounds cell_of's rounding at the column walls
   if (!(std::abs(n[w]) > 0)) {
     for (int iu = u0; iu <= u1; ++iu)
       for (int iv = v0; iv <= v1; ++iv) push_column(iu, iv, w0, w1);
@@ -334,13 +350,9 @@ void SkeletonIndex::cells_near_plane(const kernel::PlaneClassifier& plane, const
 }
 
 double SkeletonIndex::height_offset(const kernel::PlaneClassifier& plane, const std::vector<Point3>& points) {
-  const Point3 &a = plane.a(), &b = plane.b(), &c = plane.c();
-  const Point3 ab{b.x - a.x, b.y - a.y, b.z - a.z}, ac{c.x - a.x, c.y - a.y, c.z - a.z};
-  const Point3 n{ab.y * ac.z - ab.z * ac.y, ab.z * ac.x - ab.x * ac.z, ab.x * ac.y - ab.y * ac.x};
-  int w = 0;
-  for (int k = 1; k < 3; ++k)
-    if (std::abs(n[k]) > std::abs(n[w])) w = k;
-  const int u = (w + 1) % 3, v = (w + 2) % 3;
+  const HeightAxes h = height_axes(plane);
+  const Point3 &a = h.a, &n = h.n;
+  const int w = h.w, u = h.u, v = h.v;
   if (!(std::abs(n[w]) > 0)) return HUGE_VAL;
   double offset = 0, scale = 0;
   for (const Point3& p : points) {
