@@ -192,19 +192,19 @@ std::vector<std::array<Index, 2>> shortest_path(const SkeletonMesh& sk, const st
   std::vector<int> component(sg.verts.size());
   const int pieces = sg.verts.empty() ? 0 : int(boost::connected_components(sg.g, component.data()));
   const std::vector<PieceEnds> ends = piece_ends(sk, sg, component, pieces, segment);
-  std::vector<std::size_t> order;
+  // The first piece with the smallest miss (pieces of one node have an infinite one).
+  std::size_t best = ends.size();
   for (std::size_t c = 0; c < ends.size(); ++c)
-    if (ends[c].s != ends[c].e) order.push_back(c);
+    if (ends[c].s != ends[c].e && (best == ends.size() || ends[c].miss < ends[best].miss)) best = c;
   std::vector<std::array<Index, 2>> path;
-  if (order.empty()) {
+  if (best == ends.size()) {
     is.problem = "both ends of the intersection are nearest to one node";
     return path;
   }
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ends[a].miss < ends[b].miss; });
   const std::string name = "intersection " + std::to_string(is.i) + "-" + std::to_string(is.j);
-  if (ends[order[0]].shorter_than_edges)
+  if (ends[best].shorter_than_edges)
     warnings.push_back(name + ": shorter than the mesh edges around it; approximated by the shared edges nearest to it");
-  piece_path(sg, ends[order[0]], path);
+  piece_path(sg, ends[best], path);
   if (pieces > 1)
     warnings.push_back(name + ": its shared edges are in " + std::to_string(pieces) +
                        " pieces (snapping moved them apart); the group is the one nearest to the contact's ends");
